@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.22)
+project(mpcbench LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+option(MPC_WERROR "Treat warnings as errors" OFF)
+option(MPC_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
+
+add_compile_options(-Wall -Wextra)
+if(MPC_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(MPC_NATIVE)
+  # Without AVX-512: GCC 12 reports false maybe-uninitialized warnings inside
+  # Eigen's AVX-512 kernels, and the 7x7 and 14x14 blocks here gain nothing from it.
+  add_compile_options(-march=native -mno-avx512f)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(mujoco 2.2.2 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 2 REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(GTest REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+# The dependency order is harness -> solvers -> problems.
+file(GLOB PROBLEM_SOURCES CONFIGURE_DEPENDS problems/*.cpp)
+add_library(mpc_problems STATIC ${PROBLEM_SOURCES})
+target_include_directories(mpc_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mpc_problems PUBLIC Eigen3::Eigen mujoco::mujoco)
+target_compile_definitions(mpc_problems PUBLIC
+  MPC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" MPC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+
+file(GLOB SOLVER_SOURCES CONFIGURE_DEPENDS solvers/*.cpp)
+add_library(mpc_solvers STATIC ${SOLVER_SOURCES})
+target_link_libraries(mpc_solvers PUBLIC mpc_problems nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::IPOPT)
+
+file(GLOB HARNESS_SOURCES CONFIGURE_DEPENDS harness/*.cpp)
+list(REMOVE_ITEM HARNESS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/harness/main.cpp)
+add_library(mpc_harness STATIC ${HARNESS_SOURCES})
+target_link_libraries(mpc_harness PUBLIC mpc_solvers)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/harness/main.cpp)
+  add_executable(mpcbench harness/main.cpp)
+  target_link_libraries(mpcbench PRIVATE mpc_harness CLI11::CLI11)
+endif()
+
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS harness/bench/*.cpp)
+add_executable(microbench ${BENCH_SOURCES})
+target_link_libraries(microbench PRIVATE mpc_harness benchmark::benchmark)
+
+enable_testing()
+file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+add_executable(unit_tests ${TEST_SOURCES})
+target_link_libraries(unit_tests PRIVATE mpc_harness GTest::gtest GTest::gtest_main)
+include(GoogleTest)
+gtest_discover_tests(unit_tests WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  DISCOVERY_TIMEOUT 60)
+if(TARGET mpcbench)
+  target_compile_definitions(unit_tests PRIVATE MPCBENCH_EXE="$<TARGET_FILE:mpcbench>")
+  add_dependencies(unit_tests mpcbench)
+endif()

@@ -1,0 +1,113 @@
+#include "problems/mujoco_fd.h"
+
+namespace mpc {
+
+struct MujocoFdDynamics::Data : DynamicsData {
+  Data(const mjModel* m, int nv)
+      : DynamicsData(nv), mj(mj_makeData(m)), x(2 * nv), u(nv), x_plus(2 * nv),
+        x_minus(2 * nv), g_plus(nv), g_minus(nv), jac_row_major(3, nv) {}
+  MjDataPtr mj;
+  Vec x, u, x_plus, x_minus, g_plus, g_minus;  // perturbation scratch
+  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jac_row_major;  // mj_jacSite's layout
+};
+
+MujocoFdDynamics::MujocoFdDynamics(std::shared_ptr<const ArmModel> model, bool centered,
+                                   double eps)
+    : DynamicsProvider(std::move(model)),
+      free_space_(mj_copyModel(nullptr, model_->mj())),
+      centered_(centered),
+      eps_(eps) {
+  free_space_->opt.disableflags |= mjDSBL_CONSTRAINT;
+}
+
+std::unique_ptr<DynamicsData> MujocoFdDynamics::createData() const {
+  return std::make_unique<Data>(free_space_.get(), nv());
+}
+
+void MujocoFdDynamics::step(Data& d, const VecRef& x, const VecRef& u, double dt,
+                            Vec& x_next) const {
+  const int n = nv();
+  mjData* mj = d.mj.get();
+  Eigen::Map<Vec>(mj->qpos, n) = x.head(n);
+  Eigen::Map<Vec>(mj->qvel, n) = x.tail(n);
+  Eigen::Map<Vec>(mj->qfrc_applied, n) = u;
+  mj_forward(free_space_.get(), mj);
+  x_next.tail(n) = x.tail(n) + dt * Eigen::Map<const Vec>(mj->qacc, n);
+  x_next.head(n) = x.head(n) + dt * x_next.tail(n);
+}
+
+void MujocoFdDynamics::gravity(Data& d, const VecRef& q, Vec& g) const {
+  const int n = nv();
+  const mjModel* m = free_space_.get();
+  mjData* mj = d.mj.get();
+  Eigen::Map<Vec>(mj->qpos, n) = q;
+  Eigen::Map<Vec>(mj->qvel, n).setZero();
+  mj_kinematics(m, mj);
+  mj_comPos(m, mj);
+  mj_comVel(m, mj);
+  mj_rne(m, mj, 0, g.data());
+}
+
+void MujocoFdDynamics::calc(DynamicsData& data, const VecRef& x, const VecRef& u,
+                            double dt) const {
+  auto& d = static_cast<Data&>(data);
+  step(d, x, u, dt, d.x_next);
+  d.ee_pos = Eigen::Map<const Eigen::Vector3d>(d.mj->site_xpos + 3 * model_->eeSite());
+  gravity(d, x.head(nv()), d.gravity);
+}
+
+void MujocoFdDynamics::calcDiff(DynamicsData& data, const VecRef& x, const VecRef& u,
+                                double dt) const {
+  auto& d = static_cast<Data&>(data);
+  const int n = nv();
+  kinematics(d, x.head(n), true);
+  calc(d, x, u, dt);
+  const double scale = centered_ ? 0.5 / eps_ : 1.0 / eps_;
+  d.x = x;
+  d.u = u;
+  for (int i = 0; i < 3 * n; ++i) {
+    double& p = i < 2 * n ? d.x[i] : d.u[i - 2 * n];
+    const double nominal = p;
+    p = nominal + eps_;
+    step(d, d.x, d.u, dt, d.x_plus);
+    if (centered_) {
+      p = nominal - eps_;
+      step(d, d.x, d.u, dt, d.x_minus);
+    } else {
+      d.x_minus = d.x_next;
+    }
+    p = nominal;
+    auto column = i < 2 * n ? d.fx.col(i) : d.fu.col(i - 2 * n);
+    column = scale * (d.x_plus - d.x_minus);
+  }
+  for (int i = 0; i < n; ++i) {
+    double& p = d.x[i];
+    const double nominal = p;
+    p = nominal + eps_;
+    gravity(d, d.x.head(n), d.g_plus);
+    if (centered_) {
+      p = nominal - eps_;
+      gravity(d, d.x.head(n), d.g_minus);
+    } else {
+      d.g_minus = d.gravity;
+    }
+    p = nominal;
+    d.gravity_dq.col(i) = scale * (d.g_plus - d.g_minus);
+  }
+}
+
+void MujocoFdDynamics::kinematics(DynamicsData& data, const VecRef& q, bool with_jacobian) const {
+  auto& d = static_cast<Data&>(data);
+  const int n = nv();
+  const mjModel* m = free_space_.get();
+  mjData* mj = d.mj.get();
+  Eigen::Map<Vec>(mj->qpos, n) = q;
+  mj_kinematics(m, mj);
+  d.ee_pos = Eigen::Map<const Eigen::Vector3d>(mj->site_xpos + 3 * model_->eeSite());
+  if (!with_jacobian) return;
+  mj_comPos(m, mj);
+  mj_jacSite(m, mj, d.jac_row_major.data(), nullptr, model_->eeSite());
+  d.ee_jac = d.jac_row_major;
+}
+
+}  // namespace mpc

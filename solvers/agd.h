@@ -1,0 +1,30 @@
+// AGD: the paper's gradient descent with ADAM on the single-shooting problem
+// (adjoint gradient, constant step, no line search, nonlinear rollout).
+//   m = b1 m + (1-b1) g,  v = b2 v + (1-b2) g.*g,
+//   u -= alpha (m / (1 - b1^(k+2))) ./ (sqrt(v / (1 - b2^(k+2))) + eps)
+// with k the iteration index within the current solve (the authors' k+2).
+// Warm start: the trajectory's us are the initial guess, xs are re-rolled
+// out from x0; the moments m, v carry over from the previous solve (the
+// paper's MPC) unless reset_moments is set. reset(), or a change of the
+// horizon, zeroes them.
+#pragma once
+
+#include "solvers/solver.h"
+
+namespace mpc {
+
+class AgdSolver : public Solver {
+ public:
+  std::string name() const override { return "agd"; }
+  void setParameters(const nlohmann::json& params) override;
+  nlohmann::json parameters() const override;
+  SolveResult solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
+  void reset() override;
+
+ private:
+  double alpha_ = 0.1, beta1_ = 0.8, beta2_ = 0.8, eps_ = 1e-8;
+  bool reset_moments_ = false;
+  std::vector<Vec> m_, v_, grad_, previous_us_;
+};
+
+}  // namespace mpc

@@ -1,0 +1,28 @@
+// Plain gradient descent on the same single-shooting gradient as AGD:
+// u -= alpha g with a constant step, or with Armijo backtracking from alpha
+// (accept the first alpha 2^-i with J(u - a g) <= J(u) - c a |g|^2).
+// Warm start: the trajectory's us are the initial guess; nothing else carries over.
+// The default step is the largest stable one on the paper OCP with a margin
+// (measured: 3e-3 converges, 5e-3 diverges; the wrist's small inertia sets it).
+#pragma once
+
+#include "solvers/solver.h"
+
+namespace mpc {
+
+class GdSolver : public Solver {
+ public:
+  std::string name() const override { return "gd"; }
+  void setParameters(const nlohmann::json& params) override;
+  nlohmann::json parameters() const override;
+  SolveResult solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
+  void reset() override {}
+
+ private:
+  double alpha_ = 2e-3, armijo_c_ = 1e-4;
+  bool armijo_ = false;
+  int max_backtracks_ = 30;
+  std::vector<Vec> grad_, trial_us_, trial_xs_;
+};
+
+}  // namespace mpc

@@ -1,0 +1,168 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "solvers/registry.h"
+#include "support.h"
+
+namespace mpc {
+namespace {
+
+bool finite(const Trajectory& t) {
+  for (const Vec& x : t.xs)
+    if (!x.allFinite()) return false;
+  for (const Vec& u : t.us)
+    if (!u.allFinite()) return false;
+  return true;
+}
+
+// Hand-computed ADAM: moments from the gradients so far, bias-corrected with
+// the iteration index k of the current solve.
+std::vector<Vec> adamStep(const std::vector<Vec>& us, const std::vector<std::vector<Vec>>& grads,
+                          int k) {
+  const double alpha = 0.1, b = 0.8, eps = 1e-8;
+  std::vector<Vec> next = us;
+  for (size_t n = 0; n < us.size(); ++n)
+    for (int i = 0; i < us[n].size(); ++i) {
+      double m = 0, v = 0;
+      for (const auto& g : grads) {
+        m = b * m + (1 - b) * g[n][i];
+        v = b * v + (1 - b) * g[n][i] * g[n][i];
+      }
+      const double correction = 1 - std::pow(b, k + 2);
+      next[n][i] -= alpha * (m / correction) / (std::sqrt(v / correction) + eps);
+    }
+  return next;
+}
+
+std::vector<Vec> gradientAt(Ocp& ocp, Trajectory& t) {
+  ocp.rollout(t.us, t.xs);
+  ocp.calcDiff(t.xs, t.us, false);
+  std::vector<Vec> g(ocp.horizon(), Vec(ocp.nu()));
+  ocp.gradient(g);
+  return g;
+}
+
+TEST(Agd, FirstIterationsMatchAHandComputedAdamStep) {
+  Ocp ocp = test::paperOcp();
+  Trajectory t = test::gravityGuess(ocp);
+  const std::vector<Vec> u0 = t.us;
+  const auto g0 = gradientAt(ocp, t);
+  auto agd = makeSolver("agd");
+  ASSERT_EQ(agd->solve(ocp, t, Budget{1}).iterations, 1);
+  const auto after_one = adamStep(u0, {g0}, 0);
+  for (int k = 0; k < ocp.horizon(); ++k) {
+    EXPECT_LT((t.us[k] - after_one[k]).norm(), 1e-12) << "node " << k;
+    // From zero moments every torque moves by the same alpha sqrt((1-b)/(1-b^2)).
+    EXPECT_NEAR((t.us[k] - u0[k]).cwiseAbs().minCoeff(), 0.1 * std::sqrt(0.2 / 0.36), 1e-6);
+    EXPECT_NEAR((t.us[k] - u0[k]).cwiseAbs().maxCoeff(), 0.1 * std::sqrt(0.2 / 0.36), 1e-6);
+  }
+  // A second iteration in the same solve: moments accumulate, index 1.
+  Trajectory again{t.xs, u0};
+  agd->reset();
+  agd->solve(ocp, again, Budget{2});
+  const auto g1 = gradientAt(ocp, t);
+  const auto after_two = adamStep(after_one, {g0, g1}, 1);
+  for (int k = 0; k < ocp.horizon(); ++k)
+    EXPECT_LT((again.us[k] - after_two[k]).norm(), 1e-10) << "node " << k;
+  // A warm-started solve keeps the moments and restarts the index at 0.
+  Trajectory warm{t.xs, after_one};
+  agd->reset();
+  Trajectory first{t.xs, u0};
+  agd->solve(ocp, first, Budget{1});
+  agd->solve(ocp, warm, Budget{1});
+  const auto warm_step = adamStep(after_one, {g0, g1}, 0);
+  for (int k = 0; k < ocp.horizon(); ++k)
+    EXPECT_LT((warm.us[k] - warm_step[k]).norm(), 1e-10) << "node " << k;
+}
+
+TEST(Agd, ResetMomentsMakesEverySolveStartFromZeroMoments) {
+  Ocp ocp = test::paperOcp();
+  Trajectory a = test::gravityGuess(ocp), b = a;
+  auto carry = makeSolver("agd");
+  auto fresh = makeSolver("agd", {{"reset_moments", true}});
+  carry->solve(ocp, a, Budget{3});
+  fresh->solve(ocp, b, Budget{3});
+  for (int k = 0; k < ocp.horizon(); ++k) EXPECT_EQ(a.us[k], b.us[k]);
+  carry->solve(ocp, a, Budget{1});
+  fresh->solve(ocp, b, Budget{1});
+  EXPECT_GT((a.us[0] - b.us[0]).norm(), 1e-9);
+  fresh->reset();
+  carry->reset();
+}
+
+TEST(FirstOrder, EverySolverStopsAtItsIterationBudget) {
+  for (const char* name : {"agd", "gd", "nesterov"}) {
+    Ocp ocp = test::paperOcp();
+    Trajectory t = test::gravityGuess(ocp);
+    const SolveResult r = makeSolver(name)->solve(ocp, t, Budget{7});
+    EXPECT_EQ(r.iterations, 7) << name;
+    EXPECT_EQ(r.status, SolveStatus::MaxIterations) << name;
+    EXPECT_EQ(r.trace.size(), 7u) << name;
+    EXPECT_LT(r.cost, r.initial_cost) << name;
+  }
+}
+
+TEST(FirstOrder, EverySolverStopsAtItsWallClockBudget) {
+  for (const char* name : {"agd", "gd", "nesterov"}) {
+    Ocp ocp = test::paperOcp("analytic", 40, 0.01);
+    Trajectory t = test::gravityGuess(ocp);
+    const SolveResult r = makeSolver(name)->solve(ocp, t, Budget{100000, 2000.0});
+    EXPECT_EQ(r.status, SolveStatus::WallClock) << name;
+    EXPECT_GT(r.iterations, 0) << name;
+    EXPECT_LT(r.iterations, 100000) << name;
+  }
+}
+
+TEST(FirstOrder, EverySolverStopsAtItsTolerance) {
+  for (const char* name : {"agd", "gd", "nesterov"}) {
+    Ocp ocp = test::paperOcp();
+    Trajectory t = test::gravityGuess(ocp);
+    auto solver = makeSolver(name);
+    const SolveResult first = solver->solve(ocp, t, Budget{1});
+    const double tolerance = 0.5 * first.trace[0].grad_norm;
+    const SolveResult r = solver->solve(ocp, t, Budget{100000, 0, tolerance});
+    EXPECT_EQ(r.status, SolveStatus::Converged) << name;
+    EXPECT_LE(r.grad_norm, tolerance) << name;
+  }
+}
+
+TEST(FirstOrder, AnAbsurdStepEndsWithAStatusAndAFiniteTrajectory) {
+  for (const char* name : {"agd", "gd", "nesterov"}) {
+    Ocp ocp = test::paperOcp("analytic", 20, 0.04);
+    Trajectory t = test::gravityGuess(ocp);
+    const SolveResult r = makeSolver(name, {{"alpha", 1e12}})->solve(ocp, t, Budget{200});
+    EXPECT_EQ(r.status, SolveStatus::Diverged) << name;
+    EXPECT_TRUE(finite(t)) << name;
+    EXPECT_TRUE(std::isfinite(r.cost)) << name;
+  }
+}
+
+TEST(FirstOrder, BadParametersNameTheKey) {
+  for (const char* name : {"agd", "gd", "nesterov"}) {
+    try {
+      makeSolver(name, {{"alpha", -1}});
+      FAIL() << name;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("solver.params.alpha"), std::string::npos) << e.what();
+    }
+    try {
+      makeSolver(name, {{"alhpa", 1}});
+      FAIL() << name;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("alhpa: unknown key"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Registry, UnknownSolverListsTheValidOnes) {
+  try {
+    makeSolver("sqp");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("agd"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mpc

@@ -1,0 +1,64 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "support.h"
+
+namespace mpc {
+namespace {
+
+TEST(Model, LoadsReferenceMassesRangesAndTorqueLimits) {
+  const mjModel* m = test::arm()->mj();
+  ASSERT_EQ(m->nv, 7);
+  const double masses[] = {5.76, 6.35, 3.5, 3.5, 3.5, 1.8, 1.2};
+  const double range_deg[] = {170, 120, 170, 120, 170, 120, 175};
+  const double torque[] = {320, 320, 176, 176, 110, 40, 40};
+  for (int j = 0; j < 7; ++j) {
+    const int body = m->jnt_bodyid[j];
+    EXPECT_DOUBLE_EQ(m->body_mass[body], masses[j]) << "link" << j + 1;
+    EXPECT_NEAR(m->jnt_range[2 * j + 1], range_deg[j] * M_PI / 180, 1e-5) << "joint" << j + 1;
+    EXPECT_NEAR(m->jnt_range[2 * j], -range_deg[j] * M_PI / 180, 1e-5) << "joint" << j + 1;
+    EXPECT_EQ(test::arm()->torqueUpper()[j], torque[j]);
+    EXPECT_EQ(test::arm()->torqueLower()[j], -torque[j]);
+  }
+  EXPECT_DOUBLE_EQ(m->opt.timestep, 0.001);
+  EXPECT_DOUBLE_EQ(m->body_mass[mj_name2id(m, mjOBJ_BODY, "base")], 5.0);
+}
+
+TEST(Model, EndEffectorSiteIsBeyondTheFlangeOnLink7) {
+  const mjModel* m = test::arm()->mj();
+  const int site = test::arm()->eeSite();
+  EXPECT_EQ(m->site_bodyid[site], mj_name2id(m, mjOBJ_BODY, "link7"));
+  EXPECT_DOUBLE_EQ(m->site_pos[3 * site + 2], 0.09);
+}
+
+TEST(Model, MissingFileIsAnErrorNamingIt) {
+  try {
+    ArmModel::load("/nonexistent/arm.xml");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/arm.xml"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Model, MalformedFileIsAnErrorNamingIt) {
+  const std::string path = testing::TempDir() + "/malformed.xml";
+  std::ofstream(path) << "<mujoco><worldbody><body></mujoco>";
+  try {
+    ArmModel::load(path);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not load"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Model, ArmWithoutMotorsIsRejected) {
+  const std::string path = testing::TempDir() + "/nomotor.xml";
+  std::ofstream(path) << R"(<mujoco><worldbody><body><joint type="hinge"/>
+    <geom size="0.1"/><site name="ee"/></body></worldbody></mujoco>)";
+  EXPECT_THROW(ArmModel::load(path), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace mpc

@@ -1,0 +1,185 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "problems/mujoco_fd.h"
+#include "support.h"
+
+namespace mpc {
+namespace {
+
+// Central differences of node k's cost dt l(x, u) in x and u.
+void costFd(Ocp& ocp, int k, const Vec& x, const Vec& u, Vec& lx, Vec& lu) {
+  const double h = 1e-6;
+  Vec x_next(ocp.nx()), xp = x, up = u;
+  lx.resize(ocp.nx());
+  lu.resize(ocp.nu());
+  for (int i = 0; i < ocp.nx(); ++i) {
+    xp[i] = x[i] + h;
+    const double plus = ocp.step(k, xp, u, x_next);
+    xp[i] = x[i] - h;
+    lx[i] = (plus - ocp.step(k, xp, u, x_next)) / (2 * h);
+    xp[i] = x[i];
+  }
+  for (int i = 0; i < ocp.nu(); ++i) {
+    up[i] = u[i] + h;
+    const double plus = ocp.step(k, x, up, x_next);
+    up[i] = u[i] - h;
+    lu[i] = (plus - ocp.step(k, x, up, x_next)) / (2 * h);
+    up[i] = u[i];
+  }
+}
+
+TEST(Ocp, CostGradientsMatchCentralDifferences) {
+  Ocp ocp = test::paperOcp();
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 10; ++trial) {
+    std::vector<Vec> xs(ocp.horizon() + 1, test::randomState(rng, ocp.dynamics().model()));
+    std::vector<Vec> us(ocp.horizon(), test::randomTorque(rng, ocp.dynamics().model()));
+    ocp.calcDiff(xs, us, true);
+    Vec lx, lu;
+    costFd(ocp, 0, xs[0], us[0], lx, lu);
+    EXPECT_LT(test::relativeError(ocp.node(0).lx, lx), 1e-6);
+    EXPECT_LT(test::relativeError(ocp.node(0).lu, lu), 1e-6);
+  }
+}
+
+TEST(Ocp, GaussNewtonBlocksAreExactWhereTheCostIsQuadratic) {
+  // l is quadratic in u and in v, so luu, lux and the vv block are exact second derivatives.
+  Ocp ocp = test::paperOcp();
+  std::mt19937 rng(4);
+  std::vector<Vec> xs(ocp.horizon() + 1, test::randomState(rng, ocp.dynamics().model()));
+  std::vector<Vec> us(ocp.horizon(), test::randomTorque(rng, ocp.dynamics().model()));
+  ocp.calcDiff(xs, us, true);
+  const Mat luu_gn = ocp.node(0).luu, lux_gn = ocp.node(0).lux, lxx_gn = ocp.node(0).lxx;
+  const double h = 1e-5;
+  Mat luu(ocp.nu(), ocp.nu()), lux(ocp.nu(), ocp.nx()), lxx_vv(ocp.nu(), ocp.nu());
+  const int n = ocp.nu();
+  for (int i = 0; i < ocp.nx() + ocp.nu(); ++i) {
+    auto xp = xs, xm = xs;
+    auto up = us, um = us;
+    if (i < ocp.nx()) {
+      xp[0][i] += h;
+      xm[0][i] -= h;
+    } else {
+      up[0][i - ocp.nx()] += h;
+      um[0][i - ocp.nx()] -= h;
+    }
+    ocp.calcDiff(xp, up, false);
+    const Vec lu_p = ocp.node(0).lu, lx_p = ocp.node(0).lx;
+    ocp.calcDiff(xm, um, false);
+    const Vec dlu = (lu_p - ocp.node(0).lu) / (2 * h);
+    const Vec dlx = (lx_p - ocp.node(0).lx) / (2 * h);
+    if (i < ocp.nx()) lux.col(i) = dlu;
+    else luu.col(i - ocp.nx()) = dlu;
+    if (i >= n && i < 2 * n) lxx_vv.col(i - n) = dlx.tail(n);
+  }
+  EXPECT_LT(test::relativeError(luu_gn, luu), 1e-6);
+  EXPECT_LT(test::relativeError(lux_gn, lux), 1e-6);
+  EXPECT_LT(test::relativeError(lxx_gn.bottomRightCorner(n, n), lxx_vv), 1e-6);
+  EXPECT_TRUE(lxx_gn.isApprox(lxx_gn.transpose()));
+  EXPECT_GE(Eigen::SelfAdjointEigenSolver<Mat>(lxx_gn).eigenvalues().minCoeff(), -1e-12);
+}
+
+TEST(Ocp, AdjointGradientMatchesFiniteDifferencesOfTheRolledOutCost) {
+  for (const char* provider : {"analytic", "mujoco-fd"}) {
+    Ocp ocp = test::paperOcp(provider, 10, 0.02);
+    Trajectory t = test::gravityGuess(ocp);
+    std::mt19937 rng(5);
+    for (Vec& u : t.us) u += 0.1 * test::randomTorque(rng, ocp.dynamics().model());
+    ocp.rollout(t.us, t.xs);
+    ocp.calcDiff(t.xs, t.us, false);
+    std::vector<Vec> grad(ocp.horizon(), Vec(ocp.nu()));
+    ocp.gradient(grad);
+
+    const double h = 1e-5;
+    std::vector<Vec> xs = t.xs;
+    double worst = 0, scale = 0;
+    for (int k = 0; k < ocp.horizon(); ++k) {
+      Vec fd(ocp.nu());
+      for (int i = 0; i < ocp.nu(); ++i) {
+        auto us = t.us;
+        us[k][i] += h;
+        const double plus = ocp.rollout(us, xs);
+        us[k][i] -= 2 * h;
+        fd[i] = (plus - ocp.rollout(us, xs)) / (2 * h);
+      }
+      worst = std::max(worst, (fd - grad[k]).norm());
+      scale = std::max(scale, fd.norm());
+    }
+    // mujoco-fd's forward differences carry O(eps) error into the adjoint.
+    EXPECT_LT(worst / scale, std::string(provider) == "analytic" ? 1e-6 : 1e-3) << provider;
+  }
+}
+
+TEST(Ocp, GradientBeforeCalcDiffIsALogicError) {
+  Ocp ocp = test::paperOcp();
+  std::vector<Vec> grad(ocp.horizon(), Vec(ocp.nu()));
+  EXPECT_THROW(ocp.gradient(grad), std::logic_error);
+}
+
+TEST(Ocp, NonFiniteInitialStateIsRejected) {
+  Ocp ocp = test::paperOcp();
+  Vec x0 = ocp.initialState();
+  x0[3] = std::nan("");
+  EXPECT_THROW(ocp.setInitialState(x0), std::invalid_argument);
+}
+
+TEST(Ocp, BadSettingsNameTheKey) {
+  OcpSettings bad;
+  bad.horizon = 0;
+  try {
+    Ocp(makeDynamicsProvider("analytic", test::arm()), bad);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("ocp.horizon"), std::string::npos);
+  }
+  bad.horizon = 5;
+  bad.dt_s = -1;
+  EXPECT_THROW(Ocp(makeDynamicsProvider("analytic", test::arm()), bad), std::invalid_argument);
+}
+
+TEST(Ocp, InactiveTargetsLeaveOnlyRegularisation) {
+  Ocp ocp = test::paperOcp();
+  const Vec x0 = ocp.initialState();
+  const Vec g = ocp.gravity(x0.head(ocp.nu()));
+  const CostTerms on = ocp.runningTerms(x0, g, test::circleTarget(2.5), true);
+  const CostTerms off = ocp.runningTerms(x0, g, test::circleTarget(2.5), false);
+  EXPECT_GT(on.ee_tracking, 0);
+  EXPECT_EQ(off.ee_tracking, 0);
+  EXPECT_NEAR(off.state_reg, 0, 1e-15);  // x0 = x_ref
+  EXPECT_NEAR(off.torque_reg, 0, 1e-15); // u = g(q0)
+}
+
+TEST(MujocoFd, CenteredDerivativesAgreeWithAnalytic) {
+  auto analytic = makeDynamicsProvider("analytic", test::arm());
+  MujocoFdDynamics fd(test::arm(), true);
+  auto a = analytic->createData();
+  auto b = fd.createData();
+  std::mt19937 rng(6);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Vec x = test::randomState(rng, *test::arm());
+    const Vec u = test::randomTorque(rng, *test::arm());
+    analytic->calcDiff(*a, x, u, 0.01);
+    fd.calcDiff(*b, x, u, 0.01);
+    EXPECT_LT(test::relativeError(b->x_next, a->x_next), 1e-12);
+    EXPECT_LT(test::relativeError(b->fx, a->fx), 1e-6);
+    EXPECT_LT(test::relativeError(b->fu, a->fu), 1e-6);
+    EXPECT_LT(test::relativeError(b->ee_jac, a->ee_jac), 1e-9);
+    EXPECT_LT(test::relativeError(b->gravity, a->gravity), 1e-9);
+    EXPECT_LT(test::relativeError(b->gravity_dq, a->gravity_dq), 1e-6);
+  }
+}
+
+TEST(Dynamics, UnknownProviderListsTheValidOnes) {
+  try {
+    makeDynamicsProvider("pinocchio", test::arm());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("analytic, mujoco-fd"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace mpc

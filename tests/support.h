@@ -1,0 +1,62 @@
+// The paper's OCP as the tests use it: iiwa 14, x0 = (q0, 0), node k tracking
+// the circle target at t = 2 s + k dt (the circle's start, where the paper
+// starts tracking), initial guess u = g(q0).
+#pragma once
+
+#include <random>
+
+#include "problems/ocp.h"
+#include "solvers/solver.h"
+
+namespace mpc::test {
+
+inline std::shared_ptr<const ArmModel> arm() {
+  static auto model = ArmModel::load(std::string(MPC_SOURCE_DIR) + "/problems/models/iiwa14.xml");
+  return model;
+}
+
+// The paper's circle: p_des + (0, r sin(w (t - 2)), r (1 - cos(w (t - 2)))) from 2 s on.
+inline Eigen::Vector3d circleTarget(double t) {
+  const double s = t - 2.0;
+  return Eigen::Vector3d(0.6, 0.15 * std::sin(2 * s), 0.155 + 0.15 * (1 - std::cos(2 * s)));
+}
+
+inline Ocp paperOcp(const std::string& provider = "analytic", int horizon = 5,
+                    double dt_s = 0.04) {
+  OcpSettings settings;
+  settings.horizon = horizon;
+  settings.dt_s = dt_s;
+  Ocp ocp(makeDynamicsProvider(provider, arm()), settings);
+  for (int k = 0; k <= horizon; ++k) ocp.setTarget(k, circleTarget(2.0 + k * dt_s));
+  return ocp;
+}
+
+inline Trajectory gravityGuess(Ocp& ocp) {
+  return Trajectory::constant(ocp, ocp.gravity(ocp.initialState().head(ocp.nu())));
+}
+
+// A state inside the joint ranges with moderate velocities.
+inline Vec randomState(std::mt19937& rng, const ArmModel& model) {
+  const int n = model.nv();
+  std::uniform_real_distribution<double> unit(-1, 1);
+  Vec x(2 * n);
+  for (int i = 0; i < n; ++i) {
+    const double* range = model.mj()->jnt_range + 2 * i;
+    x[i] = 0.9 * (range[0] + (range[1] - range[0]) * 0.5 * (unit(rng) + 1));
+    x[n + i] = 2 * unit(rng);
+  }
+  return x;
+}
+
+inline Vec randomTorque(std::mt19937& rng, const ArmModel& model) {
+  std::uniform_real_distribution<double> unit(-1, 1);
+  Vec u(model.nv());
+  for (int i = 0; i < model.nv(); ++i) u[i] = 0.5 * model.torqueUpper()[i] * unit(rng);
+  return u;
+}
+
+inline double relativeError(const Mat& a, const Mat& b) {
+  return (a - b).norm() / std::max(b.norm(), 1e-12);
+}
+
+}  // namespace mpc::test
