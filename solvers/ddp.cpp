@@ -1,0 +1,199 @@
+#include "solvers/ddp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "solvers/budget.h"
+#include "solvers/params.h"
+
+namespace mpc {
+
+void DdpSolver::setParameters(const nlohmann::json& params) {
+  Params p(params, "solver.params");
+  Settings s;
+  // reg grows multiplicatively, so it needs a positive floor to grow from.
+  s.reg_min = p.number("reg_min", s.reg_min, 1e-20, 1e20);
+  s.reg_max = p.number("reg_max", s.reg_max, s.reg_min, 1e20);
+  s.reg_init = p.number("reg_init", s.reg_init, s.reg_min, s.reg_max);
+  s.reg_factor = p.number("reg_factor", s.reg_factor, 1.1, 1e6);
+  s.th_accept = p.number("th_accept", s.th_accept, 0, 1);
+  s.th_grad = p.number("th_grad", s.th_grad, 0, std::numeric_limits<double>::infinity());
+  s.alpha_min = p.number("alpha_min", s.alpha_min, 1e-12, 1);
+  p.finish();
+  settings_ = s;
+  reg_ = s.reg_init;
+}
+
+nlohmann::json DdpSolver::parameters() const {
+  return {{"reg_init", settings_.reg_init},   {"reg_min", settings_.reg_min},
+          {"reg_max", settings_.reg_max},     {"reg_factor", settings_.reg_factor},
+          {"th_accept", settings_.th_accept}, {"th_grad", settings_.th_grad},
+          {"alpha_min", settings_.alpha_min}};
+}
+
+void DdpSolver::allocate(const Ocp& ocp) {
+  const int N = ocp.horizon(), nx = ocp.nx(), nu = ocp.nu();
+  if (static_cast<int>(K_.size()) == N && Qxx_.rows() == nx && Quu_.rows() == nu) return;
+  K_.assign(N, Mat::Zero(nu, nx));
+  k_.assign(N, Vec::Zero(nu));
+  Vxx_.assign(N + 1, Mat::Zero(nx, nx));
+  Vx_.assign(N + 1, Vec::Zero(nx));
+  xs_try_.assign(N + 1, Vec::Zero(nx));
+  us_try_.assign(N, Vec::Zero(nu));
+  grad_.assign(N, Vec::Zero(nu));
+  Qxx_.setZero(nx, nx);
+  Quu_.setZero(nu, nu);
+  Qux_.setZero(nu, nx);
+  gains_.setZero(nu, nx + 1);
+  fxT_Vxx_.setZero(nx, nx);
+  fuT_Vxx_.setZero(nu, nx);
+  Qx_.setZero(nx);
+  Qu_.setZero(nu);
+  Quu_k_.setZero(nu);
+  dx_.setZero(nx);
+  Quu_llt_ = Eigen::LLT<Mat>(nu);
+}
+
+void DdpSolver::increaseRegularisation() {
+  reg_ = std::min(reg_ * settings_.reg_factor, settings_.reg_max);
+}
+
+bool DdpSolver::backwardPass(const Ocp& ocp) {
+  const int N = ocp.horizon(), nx = ocp.nx();
+  Vx_[N] = ocp.node(N).lx;
+  Vxx_[N] = ocp.node(N).lxx;
+  Vxx_[N].diagonal().array() += reg_;
+  d1_ = d2_ = 0;
+  for (int k = N - 1; k >= 0; --k) {
+    const NodeData& n = ocp.node(k);
+    const Mat& fx = n.dyn->fx;
+    const Mat& fu = n.dyn->fu;
+    fxT_Vxx_.noalias() = fx.transpose() * Vxx_[k + 1];
+    fuT_Vxx_.noalias() = fu.transpose() * Vxx_[k + 1];
+    Qx_ = n.lx;
+    Qx_.noalias() += fx.transpose() * Vx_[k + 1];
+    Qu_ = n.lu;
+    Qu_.noalias() += fu.transpose() * Vx_[k + 1];
+    Qxx_ = n.lxx;
+    Qxx_.noalias() += fxT_Vxx_ * fx;
+    Qux_ = n.lux;
+    Qux_.noalias() += fuT_Vxx_ * fx;
+    Quu_ = n.luu;
+    Quu_.noalias() += fuT_Vxx_ * fu;
+    Quu_.diagonal().array() += reg_;
+
+    Quu_llt_.compute(Quu_);
+    if (Quu_llt_.info() != Eigen::Success) return false;
+    // One triangular solve for both right-hand sides is cheaper than two.
+    gains_.leftCols(nx) = -Qux_;
+    gains_.col(nx) = -Qu_;
+    Quu_llt_.solveInPlace(gains_);
+    K_[k] = gains_.leftCols(nx);
+    k_[k] = gains_.col(nx);
+    Quu_k_.noalias() = Quu_ * k_[k];
+    d1_ += Qu_.dot(k_[k]);
+    d2_ += k_[k].dot(Quu_k_);
+
+    Vx_[k] = Qx_;
+    Vx_[k].noalias() += K_[k].transpose() * Qu_;
+    Qxx_.noalias() += Qux_.transpose() * K_[k];
+    // Symmetrised so rounding does not accumulate an antisymmetric part over the horizon.
+    Vxx_[k] = 0.5 * (Qxx_ + Qxx_.transpose());
+    Vxx_[k].diagonal().array() += reg_;
+    // LLT lets NaN through (its pivot test is a comparison), so check what it
+    // produced; a NaN or inf anywhere makes a sum non-finite, at a tenth of
+    // allFinite()'s cost.
+    if (!std::isfinite(Vx_[k].sum() + Vxx_[k].sum())) return false;
+  }
+  return true;
+}
+
+double DdpSolver::forwardPass(Ocp& ocp, const Trajectory& t, double alpha) {
+  const int N = ocp.horizon();
+  xs_try_[0] = ocp.initialState();
+  double cost = 0;
+  for (int k = 0; k < N; ++k) {
+    dx_ = xs_try_[k] - t.xs[k];
+    us_try_[k] = t.us[k] + alpha * k_[k];
+    us_try_[k].noalias() += K_[k] * dx_;
+    cost += ocp.step(k, xs_try_[k], us_try_[k], xs_try_[k + 1]);
+    if (!std::isfinite(cost)) return cost;  // the rest of a blown-up rollout is wasted time
+  }
+  return cost + ocp.terminalCost(xs_try_[N]);
+}
+
+SolveResult DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
+  const int N = ocp.horizon();
+  if (static_cast<int>(t.us.size()) != N ||
+      std::any_of(t.us.begin(), t.us.end(), [&](const Vec& u) { return u.size() != ocp.nu(); }))
+    throw std::invalid_argument("trajectory.us: needs " + std::to_string(N) + " controls of " +
+                                std::to_string(ocp.nu()) + " entries");
+  SolveResult result;
+  BudgetTracker tracker(budget, result);
+  allocate(ocp);
+  t.xs.resize(N + 1);
+
+  Stopwatch clock;
+  double cost = ocp.rollout(t.us, t.xs);
+  result.times.rollout_us += clock.lap();
+  result.initial_cost = cost;
+  double grad_norm = std::numeric_limits<double>::quiet_NaN();
+  bool derivatives_current = false;
+  if (!std::isfinite(cost)) tracker.diverged();
+  while (tracker.mayStart()) {
+    clock.lap();
+    if (!derivatives_current) {
+      ocp.calcDiff(t.xs, t.us, true);
+      result.times.derivatives_us += clock.lap();
+      ocp.gradient(grad_);
+      double squared = 0;
+      for (const Vec& g : grad_) squared += g.squaredNorm();
+      grad_norm = std::sqrt(squared);
+      derivatives_current = true;
+      if (!std::isfinite(grad_norm)) {
+        result.times.algebra_us += clock.lap();
+        tracker.diverged();
+        break;
+      }
+    }
+    // Before the convergence test, so a converged solve returns gains at its solution.
+    bool direction = backwardPass(ocp);
+    while (!direction && reg_ < settings_.reg_max) {
+      increaseRegularisation();
+      direction = backwardPass(ocp);
+    }
+    result.times.algebra_us += clock.lap();
+    if (tracker.converged(grad_norm)) break;
+
+    bool accepted = false;
+    for (double alpha = 1; direction && alpha >= settings_.alpha_min; alpha *= 0.5) {
+      const double trial = forwardPass(ocp, t, alpha);
+      if (!std::isfinite(trial)) continue;
+      const double expected = -alpha * (d1_ + 0.5 * alpha * d2_);
+      if (std::abs(d1_) < settings_.th_grad || cost - trial >= settings_.th_accept * expected) {
+        t.xs.swap(xs_try_);
+        t.us.swap(us_try_);
+        cost = trial;
+        accepted = true;
+        break;
+      }
+    }
+    result.times.rollout_us += clock.lap();
+
+    const bool stuck = !accepted && reg_ >= settings_.reg_max;
+    if (accepted) {
+      reg_ = std::max(reg_ / settings_.reg_factor, settings_.reg_min);
+      derivatives_current = false;
+    } else {
+      increaseRegularisation();
+    }
+    tracker.record(cost, grad_norm);
+    if (stuck) tracker.failed();
+  }
+  tracker.finish(cost, grad_norm);
+  return result;
+}
+
+}  // namespace mpc

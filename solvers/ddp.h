@@ -1,0 +1,90 @@
+// DDP as robotics uses it, Crocoddyl's SolverDDP the reference behaviour, on
+// the feasible single-shooting problem: Gauss-Newton cost Hessians, a Riccati
+// backward pass with Quu + reg I factorised by LLT,
+//   k = -Quu^-1 Qu,  K = -Quu^-1 Qux,
+//   Vx = Qx + K^T Qu,  Vxx = Qxx + Qux^T K (+ reg I, as Crocoddyl does),
+// a nonlinear forward rollout with the feedback gains,
+//   x_hat_0 = x0,  u_k' = u_k + alpha k_k + K_k (x_hat_k - x_k),  x_hat_k+1 = f(x_hat_k, u_k'),
+// and a backtracking line search over alpha = 1, 1/2, ... >= alpha_min that
+// accepts when J - J' >= th_accept * expected(alpha),
+//   expected(alpha) = -(alpha d1 + alpha^2 / 2 d2),  d1 = sum Qu.k,  d2 = sum k.Quu.k,
+// or unconditionally when |d1| < th_grad (the model's improvement is below
+// rounding, so the cost comparison would only measure noise).
+//
+// Regularisation: multiplied by reg_factor (up to reg_max) when Quu + reg I is
+// not positive definite or the line search rejects every alpha, divided by it
+// (down to reg_min) after an accepted step. Unlike Crocoddyl, which shrinks
+// only after a full step and also grows after steps <= 0.01, every accepted
+// step shrinks it. A failure with reg already at reg_max ends the solve with
+// status Failed.
+//
+// Convergence is measured as for every other solver: |dJ/dU| from the OCP's
+// adjoint gradient at the current iterate.
+//
+// Warm start: the trajectory's us are the initial guess; its xs are ignored
+// and re-rolled out from the OCP's x0. The regularisation carries over from
+// one solve to the next (so an MPC loop keeps what the last solve learnt;
+// Crocoddyl restarts from reg_min every solve); reset() and setParameters()
+// restore reg_init.
+//
+// Outcomes: a trial rollout that is not finite is a rejected step, so the
+// returned trajectory is the last accepted, finite one. Derivatives that are
+// not finite end the solve as Diverged. If the warm start's own rollout is not
+// finite there is nothing finite to return: status Diverged, us unchanged, xs
+// that rollout.
+#pragma once
+
+#include <Eigen/Cholesky>
+
+#include "solvers/solver.h"
+
+namespace mpc {
+
+class DdpSolver : public Solver {
+ public:
+  std::string name() const override { return "ddp"; }
+  // Keys: reg_init, reg_min, reg_max, reg_factor, th_accept, th_grad, alpha_min.
+  void setParameters(const nlohmann::json& params) override;
+  nlohmann::json parameters() const override;
+  // Throws std::invalid_argument when trajectory.us is not N controls of nu entries.
+  SolveResult solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
+  void reset() override { reg_ = settings_.reg_init; }
+  // N gains nu x nx from the last backward pass: at the returned iterate when
+  // the solve converged, else at the iterate the last iteration started from.
+  const std::vector<Mat>& feedbackGains() const override { return K_; }
+
+ private:
+  struct Settings {
+    double reg_init = 1e-9;
+    double reg_min = 1e-9;
+    double reg_max = 1e9;
+    double reg_factor = 10;
+    double th_accept = 0.1;
+    double th_grad = 1e-12;
+    double alpha_min = 1.0 / 512;  // Crocoddyl's ten step lengths 1 .. 2^-9
+  };
+
+  // Sizes the per-node storage for the OCP; allocates only when N, nx or nu change.
+  void allocate(const Ocp& ocp);
+  // Gains, Vx, Vxx, d1, d2 from the OCP's last calcDiff; false when Quu + reg I
+  // is not positive definite or the value function is not finite.
+  bool backwardPass(const Ocp& ocp);
+  // Rolls the trial (xs_try_, us_try_) out from x0 along step alpha; returns its cost.
+  double forwardPass(Ocp& ocp, const Trajectory& t, double alpha);
+  void increaseRegularisation();
+
+  Settings settings_;
+  double reg_ = settings_.reg_init;
+  double d1_ = 0, d2_ = 0;
+
+  std::vector<Mat> K_, Vxx_;
+  std::vector<Vec> k_, Vx_;
+  std::vector<Vec> xs_try_, us_try_, grad_;
+  // One node's Q-function and products, reused node after node.
+  Mat Qxx_, Quu_, Qux_, fxT_Vxx_, fuT_Vxx_;
+  Mat gains_;  // [K k] while they are solved for
+  Vec Qx_, Qu_, Quu_k_, dx_;
+  Eigen::LLT<Mat> Quu_llt_;
+};
+
+}  // namespace mpc

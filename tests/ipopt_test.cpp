@@ -1,0 +1,207 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+#include "solvers/registry.h"
+#include "tests/support.h"
+
+namespace {
+
+using mpc::test::gravityGuess;
+
+// The paper OCP (or one of another horizon, on another arm) half a second
+// into the circle: node k tracks the target at t_k = 2.5 s + k dt.
+mpc::Ocp circleOcp(std::shared_ptr<const mpc::ArmModel> model = mpc::test::arm(),
+                   int horizon = 5, double dt_s = 0.04) {
+  mpc::OcpSettings settings;
+  settings.horizon = horizon;
+  settings.dt_s = dt_s;
+  mpc::Ocp ocp(mpc::makeDynamicsProvider("analytic", std::move(model)), settings);
+  for (int k = 0; k <= horizon; ++k) ocp.setTarget(k, mpc::test::circleTarget(2.5 + k * dt_s));
+  return ocp;
+}
+
+mpc::Budget budget(int iterations, double tolerance, double wall_us = 0) {
+  mpc::Budget b;
+  b.iterations = iterations;
+  b.tolerance = tolerance;
+  b.wall_us = wall_us;
+  return b;
+}
+
+// |dJ/dU| of the single-shooting problem at the rollout of us.
+double shootingGradientNorm(mpc::Ocp& ocp, const std::vector<mpc::Vec>& us) {
+  std::vector<mpc::Vec> xs(ocp.horizon() + 1), grad(ocp.horizon());
+  ocp.rollout(us, xs);
+  ocp.calcDiff(xs, us, false);
+  ocp.gradient(grad);
+  double squared = 0;
+  for (const auto& g : grad) squared += g.squaredNorm();
+  return std::sqrt(squared);
+}
+
+// A solver's converged cost on the paper OCP from the gravity warm start.
+double convergedCost(const std::string& solver, const nlohmann::json& params,
+                     const mpc::Budget& b) {
+  auto ocp = circleOcp();
+  auto trajectory = gravityGuess(ocp);
+  const auto result = mpc::makeSolver(solver, params)->solve(ocp, trajectory, b);
+  EXPECT_EQ(result.status, mpc::SolveStatus::Converged) << solver << " " << params.dump();
+  return result.cost;
+}
+
+TEST(Ipopt, ConvergesToKktToleranceWithVanishingShootingGradient) {
+  auto ocp = circleOcp();
+  auto trajectory = gravityGuess(ocp);
+  const double initial_gradient = shootingGradientNorm(ocp, trajectory.us);
+
+  const auto result = mpc::makeSolver("ipopt")->solve(ocp, trajectory, budget(500, 1e-8));
+
+  ASSERT_EQ(result.status, mpc::SolveStatus::Converged);
+  EXPECT_LE(result.grad_norm, 1e-8);
+  EXPECT_LT(result.cost, result.initial_cost);
+  ASSERT_EQ(result.trace.size(), static_cast<size_t>(result.iterations));
+  EXPECT_GT(result.iterations, 0);
+  EXPECT_GT(result.times.derivatives_us, 0);
+  EXPECT_GT(result.times.rollout_us, 0);
+  EXPECT_NEAR(result.times.total(), result.elapsed_us, 1e-6 * result.elapsed_us);
+  // The returned trajectory is the rollout of the returned controls.
+  std::vector<mpc::Vec> xs(ocp.horizon() + 1);
+  EXPECT_EQ(ocp.rollout(trajectory.us, xs), result.cost);
+  for (int k = 0; k <= ocp.horizon(); ++k) EXPECT_EQ(xs[k], trajectory.xs[k]) << "node " << k;
+  EXPECT_LE(shootingGradientNorm(ocp, trajectory.us), 1e-6 * initial_gradient);
+}
+
+// L-BFGS needs ~470 iterations for a KKT error of 1e-6 and ~740 for 1e-8
+// (see ipopt.h), so it is held to 1e-6. Its cost may then be off by up to
+// |g|^2 / lambda_min(luu) = (1e-6)^2 / 4e-6 = 2.5e-7, 1e-6 of the optimum;
+// the bound leaves a factor 10.
+TEST(Ipopt, GaussNewtonAndLimitedMemoryReachTheSameOptimum) {
+  const double gauss_newton =
+      convergedCost("ipopt", {{"hessian", "gauss-newton"}}, budget(500, 1e-8));
+  const double limited_memory =
+      convergedCost("ipopt", {{"hessian", "limited-memory"}}, budget(2000, 1e-6));
+  EXPECT_NEAR(limited_memory, gauss_newton, 1e-5 * gauss_newton);
+}
+
+TEST(Ipopt, OptimumAgreesWithDdp) {
+  const double ipopt = convergedCost("ipopt", nlohmann::json::object(), budget(500, 1e-8));
+  const double ddp = convergedCost("ddp", nlohmann::json::object(), budget(50, 1e-10));
+  EXPECT_NEAR(ipopt, ddp, 1e-6 * ddp);
+}
+
+TEST(Ipopt, WarmStartAtTheOptimumNeedsNoFurtherProgress) {
+  auto ocp = circleOcp();
+  auto trajectory = gravityGuess(ocp);
+  auto solver = mpc::makeSolver("ipopt");
+  const auto first = solver->solve(ocp, trajectory, budget(500, 1e-8));
+  ASSERT_EQ(first.status, mpc::SolveStatus::Converged);
+  const auto second = solver->solve(ocp, trajectory, budget(500, 1e-8));
+  EXPECT_EQ(second.status, mpc::SolveStatus::Converged);
+  EXPECT_LE(second.iterations, 1);
+  EXPECT_NEAR(second.initial_cost, first.cost, 1e-12 * first.cost);
+  EXPECT_NEAR(second.cost, first.cost, 1e-9 * first.cost);
+}
+
+// The arm with every motor limited to 5 N m, far below the gravity torque of
+// the shoulder joints, so the optimum must saturate some of them.
+std::shared_ptr<const mpc::ArmModel> weakArm(double limit) {
+  std::ifstream in(mpc::test::arm()->path());
+  std::stringstream xml;
+  xml << in.rdbuf();
+  const std::string path = testing::TempDir() + "iiwa14_weak.xml";
+  std::ofstream(path) << std::regex_replace(
+      xml.str(), std::regex("ctrlrange=\"[^\"]*\""),
+      "ctrlrange=\"" + std::to_string(-limit) + " " + std::to_string(limit) + "\"");
+  return mpc::ArmModel::load(path);
+}
+
+TEST(Ipopt, TorqueBoundsHoldAndSomeAreActive) {
+  const double limit = 5.0;
+  const auto model = weakArm(limit);
+  ASSERT_DOUBLE_EQ(model->torqueUpper()[1], limit);
+
+  auto free = circleOcp(model);
+  auto unbounded = gravityGuess(free);
+  const auto free_result = mpc::makeSolver("ipopt")->solve(free, unbounded, budget(500, 1e-8));
+  ASSERT_EQ(free_result.status, mpc::SolveStatus::Converged);
+  double largest = 0;
+  for (const auto& u : unbounded.us) largest = std::max(largest, u.cwiseAbs().maxCoeff());
+  ASSERT_GT(largest, limit) << "the unconstrained optimum must exceed the limit";
+
+  auto ocp = circleOcp(model);
+  auto trajectory = gravityGuess(ocp);
+  const auto result = mpc::makeSolver("ipopt", {{"torque_bounds", true}})
+                          ->solve(ocp, trajectory, budget(500, 1e-8));
+  EXPECT_EQ(result.status, mpc::SolveStatus::Converged);
+  int active = 0;
+  for (const auto& u : trajectory.us) {
+    EXPECT_LE((u - model->torqueUpper()).maxCoeff(), 1e-8);
+    EXPECT_LE((model->torqueLower() - u).maxCoeff(), 1e-8);
+    for (int i = 0; i < u.size(); ++i)
+      active += std::abs(u[i] - model->torqueUpper()[i]) <= 1e-6 ||
+                std::abs(u[i] - model->torqueLower()[i]) <= 1e-6;
+  }
+  EXPECT_GT(active, 0);
+  EXPECT_GT(result.cost, free_result.cost);
+}
+
+TEST(Ipopt, IterationBudgetStopsAfterExactlyThatManyIterations) {
+  auto ocp = circleOcp();
+  auto trajectory = gravityGuess(ocp);
+  const int k = 3;
+  const auto result = mpc::makeSolver("ipopt")->solve(ocp, trajectory, budget(k, 1e-12));
+  EXPECT_EQ(result.status, mpc::SolveStatus::MaxIterations);
+  EXPECT_EQ(result.iterations, k);
+  EXPECT_EQ(result.trace.size(), static_cast<size_t>(k));
+  for (const auto& x : trajectory.xs) EXPECT_TRUE(x.allFinite());
+}
+
+TEST(Ipopt, WallClockBudgetStopsALongHorizon) {
+  auto ocp = circleOcp(mpc::test::arm(), 40, 0.01);
+  auto trajectory = gravityGuess(ocp);
+  const auto result =
+      mpc::makeSolver("ipopt")->solve(ocp, trajectory, budget(500, 1e-12, 2000));
+  EXPECT_EQ(result.status, mpc::SolveStatus::WallClock);
+  EXPECT_GT(result.iterations, 0);
+  std::vector<mpc::Vec> xs(ocp.horizon() + 1);
+  EXPECT_EQ(ocp.rollout(trajectory.us, xs), result.cost);
+}
+
+TEST(Ipopt, BadParametersThrowNamingTheKey) {
+  const auto message = [](const nlohmann::json& params) {
+    try {
+      mpc::makeSolver("ipopt", params);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  EXPECT_NE(message({{"hesian", "gauss-newton"}}).find("hesian"), std::string::npos);
+  EXPECT_NE(message({{"hessian", "newton"}}).find("hessian"), std::string::npos);
+  EXPECT_NE(message({{"torque_bounds", 1}}).find("torque_bounds"), std::string::npos);
+  EXPECT_NE(message({{"verbosity", 13}}).find("verbosity"), std::string::npos);
+
+  const nlohmann::json params = {
+      {"hessian", "limited-memory"}, {"torque_bounds", true}, {"verbosity", 3}};
+  EXPECT_EQ(mpc::makeSolver("ipopt", params)->parameters(), params);
+}
+
+TEST(Ipopt, VerbosityZeroPrintsNothingAndAboveZeroPrints) {
+  const auto printed = [](int verbosity) {
+    auto ocp = circleOcp();
+    auto trajectory = gravityGuess(ocp);
+    auto solver = mpc::makeSolver("ipopt", {{"verbosity", verbosity}});
+    testing::internal::CaptureStdout();
+    solver->solve(ocp, trajectory, budget(500, 1e-8));
+    return testing::internal::GetCapturedStdout();
+  };
+  EXPECT_EQ(printed(0), "");
+  EXPECT_NE(printed(5), "");
+}
+
+}  // namespace
