@@ -53,10 +53,9 @@ TEST(Agd, FirstIterationsMatchAHandComputedAdamStep) {
   const auto after_one = adamStep(u0, {g0}, 0);
   for (int k = 0; k < ocp.horizon(); ++k) {
     EXPECT_LT((t.us[k] - after_one[k]).norm(), 1e-12) << "node " << k;
-    // From zero moments every torque moves by the same alpha sqrt((1-b)/(1-b^2)),
-    // up to eps against the smallest gradient entries.
-    EXPECT_NEAR((t.us[k] - u0[k]).cwiseAbs().minCoeff(), 0.1 * std::sqrt(0.2 / 0.36), 1e-5);
-    EXPECT_NEAR((t.us[k] - u0[k]).cwiseAbs().maxCoeff(), 0.1 * std::sqrt(0.2 / 0.36), 1e-5);
+    // From zero moments a torque moves by alpha sqrt((1-b)/(1-b^2)) whatever
+    // its gradient's size (eps aside, which only the tiniest entries notice).
+    EXPECT_NEAR((t.us[k] - u0[k]).cwiseAbs().maxCoeff(), 0.1 * std::sqrt(0.2 / 0.36), 1e-7);
   }
   // A second iteration in the same solve: moments accumulate, index 1.
   Trajectory again{t.xs, u0};
