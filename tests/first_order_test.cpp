@@ -166,3 +166,49 @@ TEST(Registry, UnknownSolverListsTheValidOnes) {
 
 }  // namespace
 }  // namespace mpc
+
+namespace mpc {
+namespace {
+
+double ddpOptimum(Ocp& ocp) {
+  Trajectory t = test::gravityGuess(ocp);
+  const SolveResult r = makeSolver("ddp")->solve(ocp, t, Budget{30, 0, 1e-8});
+  EXPECT_EQ(r.status, SolveStatus::Converged);
+  return r.cost;
+}
+
+TEST(FirstOrder, AgdGetsWithinOnePercentOfDdpsOptimumIn2000Iterations) {
+  Ocp ocp = test::paperOcp();
+  const double optimum = ddpOptimum(ocp);
+  Trajectory t = test::gravityGuess(ocp);
+  const SolveResult r = makeSolver("agd")->solve(ocp, t, Budget{2000});
+  // The paper's constant step keeps ADAM oscillating around the optimum: judge
+  // the best iterate of the last 100, as a converged-enough solve would keep.
+  double best = r.trace.back().cost;
+  for (size_t i = r.trace.size() - 100; i < r.trace.size(); ++i)
+    best = std::min(best, r.trace[i].cost);
+  EXPECT_LT((best - optimum) / optimum, 0.01) << "best " << best << " optimum " << optimum;
+}
+
+TEST(FirstOrder, ConstantStepGdAndNesterovDescendButAreSlowerThanAgd) {
+  // Measured on this OCP: the wrist's small inertia makes it ill-conditioned,
+  // so after 2000 iterations gd is ~0.22 and nesterov ~0.12 against DDP's
+  // 0.084 from 0.29 (AGD's per-coordinate scaling is what handles it). Both
+  // must close a quarter of the gap (gd measured: 39 %), and Nesterov beat gd.
+  Ocp ocp = test::paperOcp();
+  const double optimum = ddpOptimum(ocp);
+  double gap[2];
+  int i = 0;
+  for (const char* name : {"gd", "nesterov"}) {
+    Trajectory t = test::gravityGuess(ocp);
+    const SolveResult r = makeSolver(name)->solve(ocp, t, Budget{2000});
+    EXPECT_EQ(r.status, SolveStatus::MaxIterations) << name;
+    gap[i] = (r.cost - optimum) / optimum;
+    EXPECT_LT(gap[i], 0.75 * (r.initial_cost - optimum) / optimum) << name;
+    ++i;
+  }
+  EXPECT_LT(gap[1], gap[0]);
+}
+
+}  // namespace
+}  // namespace mpc
