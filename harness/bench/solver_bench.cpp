@@ -1,0 +1,113 @@
+// Per-solver microbenchmarks on the paper OCP (configs/circle.json): one
+// iteration of each solver, one rollout, the cost derivatives, Ipopt to
+// tolerance, and one plant step. Per-iteration benchmarks time a warm solve
+// of kIterations from the same starting point and report the time per
+// iteration, with counters splitting it into derivatives, algebra and rollout.
+#include <benchmark/benchmark.h>
+
+#include "harness/config.h"
+#include "harness/scenario.h"
+#include "solvers/registry.h"
+
+namespace mpc {
+namespace {
+
+constexpr int kIterations = 10;
+const int kHorizons[] = {5, 10, 20, 40, 80};
+
+// The paper OCP at horizon N (dt = 0.04 s as in the paper), tracking the
+// circle from its start, from x0 = (q0, 0) with u = g(q0).
+struct PaperProblem {
+  explicit PaperProblem(int horizon)
+      : config(loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/circle.json",
+                          {"ocp.horizon=" + std::to_string(horizon)})),
+        ocp(config.dynamics, config.ocp) {
+    Vec x0 = Vec::Zero(ocp.nx());
+    x0.head(ocp.nu()) = config.initial_q;
+    ocp.setInitialState(x0);
+    setNodeTargets(ocp, config.task, config.task.start_s);
+    guess = Trajectory::constant(ocp, ocp.gravity(config.initial_q));
+    ocp.rollout(guess.us, guess.xs);
+  }
+  Config config;
+  Ocp ocp;
+  Trajectory guess;
+};
+
+void iteration(benchmark::State& state, const std::string& name, int horizon) {
+  PaperProblem problem(horizon);
+  auto solver = makeSolver(name);
+  SolveTimes split;
+  for (auto _ : state) {
+    Trajectory t = problem.guess;
+    const SolveResult r = solver->solve(problem.ocp, t, Budget{kIterations});
+    state.SetIterationTime(r.elapsed_us * 1e-6 / std::max(r.iterations, 1));
+    const double per = 1.0 / std::max(r.iterations, 1);
+    split.derivatives_us += r.times.derivatives_us * per;
+    split.algebra_us += r.times.algebra_us * per;
+    split.rollout_us += r.times.rollout_us * per;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["derivatives_us"] = split.derivatives_us / n;
+  state.counters["algebra_us"] = split.algebra_us / n;
+  state.counters["rollout_us"] = split.rollout_us / n;
+}
+
+void rollout(benchmark::State& state, int horizon) {
+  PaperProblem problem(horizon);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(problem.ocp.rollout(problem.guess.us, problem.guess.xs));
+}
+
+void costDerivatives(benchmark::State& state) {
+  PaperProblem problem(5);
+  Ocp& ocp = problem.ocp;
+  ocp.calcDiff(problem.guess.xs, problem.guess.us, true);
+  for (auto _ : state) {
+    ocp.costDerivatives(0, problem.guess.xs[0], problem.guess.us[0], true);
+    benchmark::DoNotOptimize(ocp.node(0).lxx.data());
+  }
+}
+
+void ipoptSolve(benchmark::State& state, int horizon) {
+  PaperProblem problem(horizon);
+  auto solver = makeSolver("ipopt");
+  int iterations = 0;
+  for (auto _ : state) {
+    Trajectory t = problem.guess;
+    iterations = solver->solve(problem.ocp, t, Budget{1000, 0, 1e-8}).iterations;
+  }
+  state.counters["ipopt_iterations"] = iterations;
+}
+
+void plantStep(benchmark::State& state) {
+  PaperProblem problem(5);
+  const mjModel* m = problem.config.arm->mj();
+  MjDataPtr d = problem.config.arm->makeData();
+  Eigen::Map<Vec>(d->qpos, m->nq) = problem.config.initial_q;
+  Eigen::Map<Vec>(d->ctrl, m->nu) = problem.guess.us[0];
+  for (auto _ : state) mj_step(m, d.get());
+}
+
+const bool registered = [] {
+  for (const std::string& name : solverNames()) {
+    if (name == "ipopt") continue;
+    for (int n : kHorizons)
+      benchmark::RegisterBenchmark(("iteration/" + name + "/N:" + std::to_string(n)).c_str(),
+                                   iteration, name, n)
+          ->UseManualTime()
+          ->Unit(benchmark::kMicrosecond);
+  }
+  for (int n : kHorizons)
+    benchmark::RegisterBenchmark(("rollout/N:" + std::to_string(n)).c_str(), rollout, n)
+        ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("cost_derivatives", costDerivatives)->Unit(benchmark::kMicrosecond);
+  for (int n : {5, 20})
+    benchmark::RegisterBenchmark(("ipopt_solve/N:" + std::to_string(n)).c_str(), ipoptSolve, n)
+        ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("plant_step", plantStep)->Unit(benchmark::kMicrosecond);
+  return true;
+}();
+
+}  // namespace
+}  // namespace mpc

@@ -1,0 +1,282 @@
+#include "harness/closed_loop.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+
+#include "harness/build_info.h"
+#include "harness/calibration.h"
+#include "harness/scenario.h"
+#include "solvers/budget.h"
+#include "solvers/registry.h"
+
+namespace mpc {
+
+namespace {
+
+// MuJoCo's default warning handler prints and appends to MUJOCO_LOG.TXT in
+// the working directory; the run reads the warning counters instead.
+class QuietMujocoWarnings {
+ public:
+  QuietMujocoWarnings() : previous_(mju_user_warning) {
+    mju_user_warning = [](const char*) {};
+  }
+  ~QuietMujocoWarnings() { mju_user_warning = previous_; }
+  QuietMujocoWarnings(const QuietMujocoWarnings&) = delete;
+  QuietMujocoWarnings& operator=(const QuietMujocoWarnings&) = delete;
+
+ private:
+  void (*previous_)(const char*);
+};
+
+// MuJoCo resets the data when qpos, qvel or qacc go bad, so a diverged plant
+// shows in the warning counters rather than in a non-finite state.
+bool plantDiverged(const mjData* d, int nv) {
+  for (int w : {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC})
+    if (d->warning[w].number > 0) return true;
+  return !(Eigen::Map<const Vec>(d->qpos, nv).allFinite() &&
+           Eigen::Map<const Vec>(d->qvel, nv).allFinite());
+}
+
+// One line on stderr: rewritten in place on a terminal, else a plain line
+// every few simulated seconds (logs of batch runs stay short).
+class Progress {
+ public:
+  Progress(bool enabled, std::string label, double duration_s)
+      : enabled_(enabled),
+        tty_(isatty(STDERR_FILENO)),
+        label_(std::move(label)),
+        duration_s_(duration_s) {}
+  void update(double t_s) {
+    if (!enabled_ || t_s < next_s_) return;
+    next_s_ = t_s + (tty_ ? 0.1 : 2.0);
+    std::fprintf(stderr, tty_ ? "\r%s: t = %.1f of %.1f s" : "%s: t = %.1f of %.1f s\n",
+                 label_.c_str(), t_s, duration_s_);
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (enabled_ && tty_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool enabled_, tty_;
+  std::string label_;
+  double duration_s_, next_s_ = 0;
+};
+
+nlohmann::json solveJson(const SolveResult& r, double elapsed_us) {
+  return {{"iterations", r.iterations},
+          {"status", toString(r.status)},
+          {"initial_cost", finiteOrNull(r.initial_cost)},
+          {"cost", finiteOrNull(r.cost)},
+          {"grad_norm", finiteOrNull(r.grad_norm)},
+          {"elapsed_us", elapsed_us}};
+}
+
+// One closed loop from the warm-up to the last cycle or the divergence.
+struct Simulation {
+  std::vector<CycleRecord> records;
+  bool diverged = false;
+  long diverged_at = -1;
+  std::string cause;
+  int cycle_iterations = 0;  // the per-cycle budget (the calibrated count in equal_compute)
+  nlohmann::json budget, warmup, status_counts = nlohmann::json::object();
+  bool feedback_used = false;
+};
+
+Simulation simulate(const Config& c, bool show_progress, const std::string& label) {
+  QuietMujocoWarnings quiet;
+  const ArmModel& arm = *c.arm;
+  const mjModel* m = arm.mj();
+  const int nv = arm.nv();
+  const double plant_dt = m->opt.timestep;
+  const long cycles = std::lround(c.duration_s / plant_dt);
+  const int site = arm.eeSite();
+  const int body = mj_name2id(m, mjOBJ_BODY, c.disturbance.body.c_str());
+
+  Ocp ocp(c.dynamics, c.ocp);
+  auto solver = makeSolver(c.solver.name, c.solver.params);
+  MjDataPtr plant = arm.makeData();
+  mjData* d = plant.get();
+  mju_copy(d->qpos, c.initial_q.data(), nv);
+  mj_forward(m, d);
+
+  Vec x = Vec::Zero(2 * nv);
+  x.head(nv) = c.initial_q;
+  ocp.setInitialState(x);
+  setNodeTargets(ocp, c.task, 0.0);
+  Trajectory traj = Trajectory::constant(ocp, ocp.gravity(c.initial_q));
+
+  Simulation sim;
+  auto diverge = [&](long cycle, const std::string& why) {
+    sim.diverged = true;
+    sim.diverged_at = cycle;
+    sim.cause = why;
+  };
+
+  if (c.solver.warmup_iterations > 0) {
+    Stopwatch clock;
+    const SolveResult warm =
+        solver->solve(ocp, traj, Budget{c.solver.warmup_iterations, 0, c.solver.warmup_tolerance});
+    sim.warmup = solveJson(warm, clock.us());
+    if (warm.status == SolveStatus::Diverged) diverge(0, "the warm-up solve diverged");
+  } else {
+    sim.warmup = {{"iterations", 0}, {"status", "skipped"}};
+  }
+
+  const BudgetConfig& b = c.solver.budget;
+  Budget budget{b.iterations, 0, b.tolerance};
+  double deadline_us = plant_dt * 1e6;
+  sim.budget = {{"mode", toString(b.mode)}, {"tolerance", b.tolerance}};
+  if (b.mode == BudgetMode::WallClock) budget.wall_us = deadline_us = b.wall_us;
+  if (b.mode == BudgetMode::EqualCompute) {
+    deadline_us = b.wall_us;
+    if (!sim.diverged) {
+      const Calibration calibration = calibrateIterations(c.solver, ocp, traj, b.wall_us);
+      budget.iterations = calibration.iterations;
+      sim.budget["calibration"] = toJson(calibration);
+    }
+  }
+  if (b.mode != BudgetMode::Iterations) sim.budget["wall_us"] = b.wall_us;
+  sim.budget["iterations"] = sim.cycle_iterations = budget.iterations;
+  sim.budget["deadline_us"] = deadline_us;
+
+  // The latest solution delivered to the plant: the current one when its
+  // solve met the deadline, else the one before (see configs/README.md).
+  Vec delivered_u0 = traj.us[0], delivered_x0 = traj.xs[0];
+  Mat delivered_K = Mat::Zero(nv, 2 * nv);
+  bool delivered_has_gains = false;
+  auto deliver = [&] {
+    delivered_u0 = traj.us[0];
+    delivered_x0 = traj.xs[0];
+    const std::vector<Mat>& gains = solver->feedbackGains();
+    delivered_has_gains = c.solver.feedback && !gains.empty();
+    if (delivered_has_gains) delivered_K = gains[0];
+    sim.feedback_used = sim.feedback_used || delivered_has_gains;
+  };
+  deliver();
+
+  Vec u(nv), dx(2 * nv);
+  const Vec& lower = arm.torqueLower();
+  const Vec& upper = arm.torqueUpper();
+  const bool wall_clock = b.mode == BudgetMode::WallClock;
+  std::array<long, 5> status_counts{};
+  sim.records.reserve(cycles);
+  Progress progress(show_progress, label, c.duration_s);
+
+  for (long i = 0; i < cycles && !sim.diverged; ++i) {
+    const double t = i * plant_dt;
+    // Step 1 computes the kinematics at the current state (the site position
+    // the error is measured at); step 2 integrates with the new ctrl.
+    mj_step1(m, d);
+    x.head(nv) = Eigen::Map<const Vec>(d->qpos, nv);
+    x.tail(nv) = Eigen::Map<const Vec>(d->qvel, nv);
+    ocp.setInitialState(x);
+    setNodeTargets(ocp, c.task, t);
+
+    Stopwatch clock;
+    const SolveResult result = solver->solve(ocp, traj, budget);
+    const double solve_us = clock.us();
+    ++status_counts[static_cast<int>(result.status)];
+    if (result.status == SolveStatus::Diverged) {
+      diverge(i, "the solver returned status diverged");
+      break;
+    }
+    const bool late = wall_clock && solve_us > b.wall_us;
+    if (!late) deliver();
+    u = delivered_u0;
+    if (delivered_has_gains) {
+      dx = x - delivered_x0;
+      u.noalias() += delivered_K * dx;
+    }
+    if (late) deliver();
+    if (!u.allFinite()) {
+      diverge(i, "the torque is not finite");
+      break;
+    }
+    bool saturated = false;
+    for (int j = 0; j < nv; ++j) {
+      const double clamped = std::clamp(u[j], lower[j], upper[j]);
+      saturated = saturated || clamped != u[j];
+      u[j] = clamped;
+    }
+
+    CycleRecord& r = sim.records.emplace_back();
+    const Target target = targetAt(c.task, t);
+    r.t_s = t;
+    r.target_m = target.p;
+    r.ee_m = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
+    r.tracking_error_mm = 1000 * (r.ee_m - target.p).norm();
+    r.cost = ocp.runningTerms(x, u, target.p, target.active);
+    r.solve_time_us = solve_us;
+    r.iterations = result.iterations;
+    r.force_n = pushForceAt(c.disturbance, t);
+    r.deadline_miss = solve_us > deadline_us;
+    r.saturated = saturated;
+
+    mju_copy(d->ctrl, u.data(), nv);
+    mju_copy3(d->xfrc_applied + 6 * body, r.force_n.data());
+    mj_step2(m, d);
+    if (plantDiverged(d, nv)) diverge(i, "the plant's state went bad (MuJoCo reset it)");
+    progress.update(t + plant_dt);
+  }
+  progress.finish();
+  for (int s = 0; s < static_cast<int>(status_counts.size()); ++s)
+    if (status_counts[s] > 0)
+      sim.status_counts[toString(static_cast<SolveStatus>(s))] = status_counts[s];
+  return sim;
+}
+
+}  // namespace
+
+RunResult runClosedLoop(const Config& c, const RunOptions& options) {
+  Stopwatch wall;
+  const std::string label = c.scenario + "/" + c.solver.name;
+  Simulation sim = simulate(c, options.progress, label);
+
+  // Push responses are measured against the same run without the pushes.
+  std::vector<CycleRecord> reference;
+  nlohmann::json reference_json;
+  if (!c.disturbance.pushes.empty() && !sim.records.empty()) {
+    Config nominal = c;
+    nominal.disturbance.pushes.clear();
+    if (c.solver.budget.mode == BudgetMode::EqualCompute) {
+      nominal.solver.budget.mode = BudgetMode::Iterations;
+      nominal.solver.budget.iterations = sim.cycle_iterations;
+    }
+    Stopwatch clock;
+    Simulation ref = simulate(nominal, options.progress, label + " (reference without pushes)");
+    reference_json = {{"status", ref.diverged ? "diverged" : "ok"},
+                      {"cycles", ref.records.size()},
+                      {"wall_time_s", clock.us() * 1e-6}};
+    reference = std::move(ref.records);
+  }
+
+  RunResult run;
+  const double plant_dt = c.arm->mj()->opt.timestep;
+  run.metrics = cycleMetrics(c, sim.records, reference, plant_dt);
+  run.metrics.update({{"status", sim.diverged ? "diverged" : "ok"},
+                      {"solver", c.solver.name},
+                      {"scenario", c.scenario},
+                      {"cycles", sim.records.size()},
+                      {"plant_timestep_s", plant_dt},
+                      {"config", toJson(c)},
+                      {"budget", sim.budget},
+                      {"warmup", sim.warmup},
+                      {"solve_status_counts", sim.status_counts},
+                      {"feedback_used", sim.feedback_used},
+                      {"build", buildInfo()}});
+  if (!reference_json.is_null()) run.metrics["reference_run"] = reference_json;
+  if (sim.diverged) {
+    run.metrics["diverged_at_cycle"] = sim.diverged_at;
+    run.metrics["divergence"] = sim.cause;
+  }
+  run.metrics["wall_time_s"] = wall.us() * 1e-6;
+  run.cycles = std::move(sim.records);
+  return run;
+}
+
+}  // namespace mpc

@@ -1,0 +1,29 @@
+// The closed loop: a MuJoCo plant stepping at its timestep, and the MPC
+// solving once per step from the measured state under the configured budget.
+// configs/README.md describes the cycle, the deadline rule and every metric.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "harness/config.h"
+#include "harness/metrics.h"
+
+namespace mpc {
+
+struct RunOptions {
+  bool progress = false;  // report progress on stderr
+};
+
+struct RunResult {
+  nlohmann::json metrics;           // what the metrics file holds
+  std::vector<CycleRecord> cycles;  // what the time-series CSV holds
+};
+
+// A diverging solver or plant ends the run early with status "diverged"; it
+// is a result, not an error. Throws std::runtime_error when an equal_compute
+// calibration cannot fit its line.
+RunResult runClosedLoop(const Config& config, const RunOptions& options = {});
+
+}  // namespace mpc

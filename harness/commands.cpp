@@ -1,0 +1,74 @@
+#include "harness/commands.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "harness/closed_loop.h"
+#include "harness/config.h"
+#include "harness/open_loop.h"
+#include "harness/output.h"
+#include "solvers/registry.h"
+
+namespace mpc {
+
+namespace {
+// The metrics file and its CSV must not share a name.
+void checkOutPath(const std::string& out) {
+  if (std::filesystem::path(out).extension() == ".csv")
+    throw InputError("--out " + out + ": must not end in .csv (the time series takes that name)");
+}
+}  // namespace
+
+RunOutput runCommand(const std::string& config_path, const std::vector<std::string>& overrides,
+                     const std::string& out, bool progress) {
+  if (!out.empty()) checkOutPath(out);
+  const Config config = loadConfig(config_path, overrides);
+  RunResult run = runClosedLoop(config, RunOptions{progress});
+  RunOutput result;
+  result.metrics_path = out.empty() ? defaultOutputPath(config_path) : out;
+  result.time_series_path = timeSeriesPath(result.metrics_path);
+  run.metrics["time_series"] = std::filesystem::path(result.time_series_path).filename().string();
+  // The CSV first: a metrics file that exists always has its time series.
+  writeFileAtomically(result.time_series_path, timeSeriesCsv(run.cycles));
+  writeFileAtomically(result.metrics_path, run.metrics.dump(2) + "\n");
+  result.metrics = std::move(run.metrics);
+  return result;
+}
+
+std::string runSummary(const RunOutput& run) {
+  const nlohmann::json& m = run.metrics;
+  auto show = [](const nlohmann::json& v) {
+    if (!v.is_number()) return std::string("n/a");
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.4g", v.get<double>());
+    return std::string(buffer);
+  };
+  std::string line = m["scenario"].get<std::string>() + "/" + m["solver"].get<std::string>() +
+                     ": " + m["status"].get<std::string>();
+  if (m.contains("diverged_at_cycle"))
+    line += " at cycle " + std::to_string(m["diverged_at_cycle"].get<long>());
+  return line + ", tracking rms " + show(m["tracking_error_mm"]["rms"]) + " mm, solve mean " +
+         show(m["solve_time_us"]["mean"]) + " us, wall " + show(m["wall_time_s"]) + " s -> " +
+         run.metrics_path + " (+ .csv)";
+}
+
+std::string solveCommand(const std::string& config_path, const std::vector<std::string>& solvers,
+                         const std::vector<std::string>& overrides, const std::string& out) {
+  const Config config = loadConfig(config_path, overrides);
+  const nlohmann::json result = compareSolvers(config, solvers.empty() ? solverNames() : solvers);
+  const std::string path = out.empty() ? defaultOutputPath(config_path, "-solve") : out;
+  writeFileAtomically(path, result.dump(2) + "\n");
+  return path;
+}
+
+std::string listText() {
+  std::string text = "solvers:";
+  for (const auto& n : solverNames()) text += " " + n;
+  text += "\nscenarios:";
+  for (const char* n : kScenarioNames) text += std::string(" ") + n;
+  text += "\nproviders:";
+  for (const char* n : kDynamicsProviderNames) text += std::string(" ") + n;
+  return text + "\n";
+}
+
+}  // namespace mpc

@@ -1,0 +1,34 @@
+// The mpcbench subcommands as functions, so tests run exactly what the CLI
+// runs. Each throws InputError on bad input before anything is written, and
+// std::runtime_error when a result cannot be produced or written.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace mpc {
+
+struct RunOutput {
+  std::string metrics_path, time_series_path;
+  nlohmann::json metrics;
+};
+
+// mpcbench run: one closed-loop run, metrics to out (default
+// results/latest/<config stem>.json) and the time series beside it (.csv).
+RunOutput runCommand(const std::string& config_path, const std::vector<std::string>& overrides,
+                     const std::string& out, bool progress);
+
+// One line for the terminal: status, tracking rms, solve time, files written.
+std::string runSummary(const RunOutput& run);
+
+// mpcbench solve: one OCP solve per solver (all registered ones when solvers
+// is empty), to out (default results/latest/<config stem>-solve.json).
+// Returns the path written.
+std::string solveCommand(const std::string& config_path, const std::vector<std::string>& solvers,
+                         const std::vector<std::string>& overrides, const std::string& out);
+
+// mpcbench list: solvers, scenarios and dynamics providers, one kind a line.
+std::string listText();
+
+}  // namespace mpc

@@ -1,0 +1,375 @@
+#include "harness/config.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "solvers/params.h"
+#include "solvers/registry.h"
+
+namespace mpc {
+
+namespace {
+
+const double kInf = std::numeric_limits<double>::infinity();
+const char* const kDefaultModel = MPC_SOURCE_DIR "/problems/models/iiwa14.xml";
+const char* const kBudgetModes[] = {"iterations", "wall_clock", "equal_compute"};
+
+// Four 1 s pushes of 30 to 40 N in different directions, each 2 s after the
+// previous one has ended so that every recovery is measured on its own.
+std::vector<Push> defaultPushes() {
+  return {{4.0, 1.0, {0, 30, 0}},
+          {7.0, 1.0, {0, 0, -40}},
+          {10.0, 1.0, {-30, 0, 0}},
+          {13.0, 1.0, {20, -20, 20}}};
+}
+
+std::string show(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+[[noreturn]] void fail(const std::string& key_path, const std::string& what) {
+  throw InputError(key_path + ": " + what);
+}
+
+template <size_t N>
+std::string joined(const char* const (&names)[N]) {
+  std::string s;
+  for (const char* n : names) s += (s.empty() ? "" : ", ") + std::string(n);
+  return s;
+}
+
+template <size_t N>
+std::string oneOf(Params& p, const std::string& key, const std::string& fallback,
+                  const char* const (&names)[N], const std::string& what) {
+  const std::string value = p.string(key, fallback);
+  for (const char* n : names)
+    if (value == n) return value;
+  fail(p.keyPath(key), "unknown " + what + " '" + value + "' (valid: " + joined(names) + ")");
+}
+
+// Params::number takes closed ranges; dt, durations and deadlines must be > 0.
+double positive(Params& p, const std::string& key, double fallback, double max) {
+  const double x = p.number(key, fallback, -kInf, kInf);
+  if (!(x > 0 && x <= max))
+    fail(p.keyPath(key), "must be in (0, " + show(max) + "] (got " + show(x) + ")");
+  return x;
+}
+
+Vec vector(Params& p, const std::string& key, const Vec& fallback, int size) {
+  const nlohmann::json& j = p.raw(key);
+  if (j.is_null()) return fallback;
+  if (!j.is_array() || static_cast<int>(j.size()) != size)
+    fail(p.keyPath(key),
+         "must be an array of " + std::to_string(size) + " numbers (got " + j.dump() + ")");
+  Vec v(size);
+  for (int i = 0; i < size; ++i) {
+    if (!j[i].is_number())
+      fail(p.keyPath(key) + "[" + std::to_string(i) + "]",
+           "must be a number (got " + j[i].dump() + ")");
+    v[i] = j[i].get<double>();
+  }
+  return v;
+}
+
+nlohmann::json toJson(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+std::string resolvePath(const std::string& path, const std::string& base_dir) {
+  namespace fs = std::filesystem;
+  fs::path p(path);
+  if (p.is_relative()) p = fs::path(base_dir.empty() ? "." : base_dir) / p;
+  return fs::absolute(p).lexically_normal().string();
+}
+
+void parseModel(Params& p, const std::string& base_dir, Config& c) {
+  c.model = resolvePath(p.string("model", kDefaultModel), base_dir);
+  try {
+    c.arm = ArmModel::load(c.model);
+  } catch (const std::exception& e) {
+    fail(p.keyPath("model"), e.what());
+  }
+  c.provider = oneOf(p, "provider", "analytic", kDynamicsProviderNames, "dynamics provider");
+  try {
+    c.dynamics = makeDynamicsProvider(c.provider, c.arm);
+  } catch (const std::exception& e) {
+    fail(p.keyPath("provider"), e.what());
+  }
+}
+
+void parseOcp(Params& p, Config& c) {
+  Params o = p.object("ocp");
+  OcpSettings& s = c.ocp;
+  s.horizon = o.integer("horizon", 5, 1, 1000);
+  s.dt_s = positive(o, "dt_s", 0.04, 1.0);
+  Params w = o.object("weights");
+  CostWeights& cw = s.weights;
+  cw.ee_tracking = w.number("ee_tracking", 30.0, 0, kInf);
+  cw.state_reg = w.number("state_reg", 0.01, 0, kInf);
+  cw.torque_reg = w.number("torque_reg", 1e-4, 0, kInf);
+  cw.ee_tracking_terminal = w.number("ee_tracking_terminal", 30.0, 0, kInf);
+  cw.state_reg_terminal = w.number("state_reg_terminal", 0.01, 0, kInf);
+  const int nv = c.arm->nv();
+  Vec paper_state_w(14);
+  paper_state_w << 20, 20, 20, 10, 10, 10, 10, 2, 2, 2, 2, 2, 2, 2;
+  if (nv != 7 && !w.has("state_w"))
+    fail(w.keyPath("state_w"), "has no default for a model with nv != 7");
+  cw.state_w = vector(w, "state_w", paper_state_w, 2 * nv);
+  cw.torque_w = vector(w, "torque_w", Vec::Ones(nv), nv);
+  for (int i = 0; i < 2 * nv; ++i)
+    if (!(cw.state_w[i] >= 0))
+      fail(w.keyPath("state_w") + "[" + std::to_string(i) + "]", "must be >= 0");
+  for (int i = 0; i < nv; ++i)
+    if (!(cw.torque_w[i] >= 0))
+      fail(w.keyPath("torque_w") + "[" + std::to_string(i) + "]", "must be >= 0");
+  w.finish();
+  o.finish();
+}
+
+void parseInitialQ(Params& p, Config& c) {
+  const int nv = c.arm->nv();
+  if (nv != 7 && !p.has("initial_q")) fail("initial_q", "has no default for a model with nv != 7");
+  c.initial_q = vector(p, "initial_q", nv == 7 ? paperInitialConfiguration() : Vec(), nv);
+  const mjModel* m = c.arm->mj();
+  for (int j = 0; j < m->njnt; ++j) {
+    const double* range = m->jnt_range + 2 * j;
+    const double q = c.initial_q[m->jnt_dofadr[j]];
+    if (m->jnt_limited[j] && !(q >= range[0] && q <= range[1]))
+      fail("initial_q[" + std::to_string(m->jnt_dofadr[j]) + "]",
+           "outside the joint's range [" + show(range[0]) + ", " + show(range[1]) + "] (got " +
+               show(q) + ")");
+  }
+  // Regularise towards the configuration the arm starts in, as the paper does.
+  c.ocp.x_ref = Vec::Zero(2 * nv);
+  c.ocp.x_ref.head(nv) = c.initial_q;
+}
+
+void parseTask(Params& p, Config& c) {
+  Params t = p.object("task");
+  TaskConfig& task = c.task;
+  task.center_m = vector(t, "center_m", TaskConfig{}.center_m, 3);
+  task.radius_m = t.number("radius_m", 0.15, 0, 10);
+  task.omega_rad_s = t.number("omega_rad_s", 2.0, -1000, 1000);
+  task.start_s = t.number("start_s", 2.0, 0, kInf);
+  task.score_from_s = t.number("score_from_s", task.start_s, 0, kInf);
+  task.score_to_s = t.number("score_to_s", c.duration_s, 0, kInf);
+  if (!(task.score_from_s < c.duration_s))
+    fail(t.keyPath("score_from_s"),
+         "must be < duration_s = " + show(c.duration_s) + " (got " + show(task.score_from_s) + ")");
+  if (!(task.score_to_s > task.score_from_s))
+    fail(t.keyPath("score_to_s"), "must be > task.score_from_s = " + show(task.score_from_s) +
+                                      " (got " + show(task.score_to_s) + ")");
+  t.finish();
+}
+
+void parseDisturbance(Params& p, Config& c) {
+  Params d = p.object("disturbance");
+  DisturbanceConfig& dist = c.disturbance;
+  dist.body = d.string("body", "link7");
+  if (mj_name2id(c.arm->mj(), mjOBJ_BODY, dist.body.c_str()) < 1)
+    fail(d.keyPath("body"), "no body named '" + dist.body + "' in " + c.model);
+  const nlohmann::json& pushes = d.raw("pushes");
+  if (pushes.is_null()) {
+    dist.pushes = c.scenario == "disturbance" ? defaultPushes() : std::vector<Push>{};
+  } else {
+    if (!pushes.is_array())
+      fail(d.keyPath("pushes"), "must be an array of pushes (got " + pushes.dump() + ")");
+    dist.pushes.clear();
+    for (size_t i = 0; i < pushes.size(); ++i) {
+      Params e(pushes[i], d.keyPath("pushes") + "[" + std::to_string(i) + "]");
+      Push push;
+      push.start_s = e.number("start_s", 0, 0, kInf);
+      push.duration_s = positive(e, "duration_s", 1.0, kInf);
+      push.force_n = vector(e, "force_n", Eigen::Vector3d::Zero(), 3);
+      e.finish();
+      dist.pushes.push_back(push);
+    }
+  }
+  // The defaults too: they must fit a shortened run.
+  for (size_t i = 0; i < dist.pushes.size(); ++i) {
+    const Push& push = dist.pushes[i];
+    if (push.start_s + push.duration_s > c.duration_s)
+      fail(d.keyPath("pushes") + "[" + std::to_string(i) + "]",
+           "push from " + show(push.start_s) + " s to " + show(push.start_s + push.duration_s) +
+               " s is outside the run (duration_s = " + show(c.duration_s) + ")");
+  }
+  if (c.scenario == "circle" && !dist.pushes.empty())
+    fail(d.keyPath("pushes"), "scenario 'circle' has no pushes (use scenario 'disturbance')");
+  d.finish();
+}
+
+void parseSolver(Params& p, Config& c) {
+  Params s = p.object("solver");
+  SolverConfig& sc = c.solver;
+  sc.name = s.string("name", "agd");
+  const auto names = solverNames();
+  if (std::find(names.begin(), names.end(), sc.name) == names.end()) {
+    std::string valid;
+    for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
+    fail(s.keyPath("name"), "unknown solver '" + sc.name + "' (valid: " + valid + ")");
+  }
+  const nlohmann::json& params = s.raw("params");
+  if (!params.is_null() && !params.is_object())
+    fail(s.keyPath("params"), "must be an object (got " + params.dump() + ")");
+  // The solver checks its own keys, and its parameters() fill in the defaults.
+  sc.params =
+      makeSolver(sc.name, params.is_null() ? nlohmann::json::object() : params)->parameters();
+
+  Params b = s.object("budget");
+  BudgetConfig& budget = sc.budget;
+  const std::string mode = oneOf(b, "mode", "iterations", kBudgetModes, "budget mode");
+  budget.mode = mode == "iterations"   ? BudgetMode::Iterations
+                : mode == "wall_clock" ? BudgetMode::WallClock
+                                       : BudgetMode::EqualCompute;
+  budget.iterations = b.integer("iterations", 8, 1, 1000000);
+  budget.wall_us = positive(b, "wall_us", 1000, 1e7);
+  budget.tolerance = b.number("tolerance", 0, 0, kInf);
+  b.finish();
+
+  sc.feedback = s.boolean("feedback", false);
+  sc.warmup_iterations = s.integer("warmup_iterations", 10000, 0, 10000000);
+  sc.warmup_tolerance = s.number("warmup_tolerance", 1e-8, 0, kInf);
+  s.finish();
+}
+
+}  // namespace
+
+const char* toString(BudgetMode mode) { return kBudgetModes[static_cast<int>(mode)]; }
+
+Config parseConfig(const nlohmann::json& doc, const std::string& base_dir) {
+  try {
+    Params p(doc, "");
+    Config c;
+    c.scenario = oneOf(p, "scenario", "circle", kScenarioNames, "scenario");
+    c.duration_s = positive(p, "duration_s", 17.0, 3600);
+    parseModel(p, base_dir, c);
+    parseOcp(p, c);
+    parseInitialQ(p, c);
+    parseTask(p, c);
+    parseDisturbance(p, c);
+    parseSolver(p, c);
+    p.finish();
+    return c;
+  } catch (const std::invalid_argument& e) {
+    // Params and the solvers throw std::invalid_argument with the key path first.
+    throw InputError(e.what());
+  }
+}
+
+nlohmann::json toJson(const Config& c) {
+  const CostWeights& w = c.ocp.weights;
+  nlohmann::json pushes = nlohmann::json::array();
+  for (const Push& p : c.disturbance.pushes)
+    pushes.push_back(
+        {{"start_s", p.start_s}, {"duration_s", p.duration_s}, {"force_n", toJson(p.force_n)}});
+  const BudgetConfig& b = c.solver.budget;
+  return {{"scenario", c.scenario},
+          {"duration_s", c.duration_s},
+          {"model", c.model},
+          {"provider", c.provider},
+          {"ocp",
+           {{"horizon", c.ocp.horizon},
+            {"dt_s", c.ocp.dt_s},
+            {"weights",
+             {{"ee_tracking", w.ee_tracking},
+              {"state_reg", w.state_reg},
+              {"torque_reg", w.torque_reg},
+              {"ee_tracking_terminal", w.ee_tracking_terminal},
+              {"state_reg_terminal", w.state_reg_terminal},
+              {"state_w", toJson(w.state_w)},
+              {"torque_w", toJson(w.torque_w)}}}}},
+          {"initial_q", toJson(c.initial_q)},
+          {"task",
+           {{"center_m", toJson(c.task.center_m)},
+            {"radius_m", c.task.radius_m},
+            {"omega_rad_s", c.task.omega_rad_s},
+            {"start_s", c.task.start_s},
+            {"score_from_s", c.task.score_from_s},
+            {"score_to_s", c.task.score_to_s}}},
+          {"disturbance", {{"body", c.disturbance.body}, {"pushes", pushes}}},
+          {"solver",
+           {{"name", c.solver.name},
+            {"params", c.solver.params},
+            {"budget",
+             {{"mode", toString(b.mode)},
+              {"iterations", b.iterations},
+              {"wall_us", b.wall_us},
+              {"tolerance", b.tolerance}}},
+            {"feedback", c.solver.feedback},
+            {"warmup_iterations", c.solver.warmup_iterations},
+            {"warmup_tolerance", c.solver.warmup_tolerance}}}};
+}
+
+std::string applyOverride(nlohmann::json& doc, const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  const std::string key = assignment.substr(0, eq);
+  std::vector<std::string> parts;
+  for (size_t start = 0;;) {
+    const size_t dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  for (const auto& part : parts)
+    if (eq == std::string::npos || part.empty())
+      throw InputError("--set '" + assignment + "': expected key.path=value");
+  const std::string text = assignment.substr(eq + 1);
+  nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
+  if (value.is_discarded()) value = text;
+
+  nlohmann::json* node = &doc;
+  std::string walked;
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    walked += (walked.empty() ? "" : ".") + parts[i];
+    nlohmann::json& next = (*node)[parts[i]];
+    if (next.is_null()) next = nlohmann::json::object();
+    if (!next.is_object()) throw InputError("--set " + key + ": " + walked + " is not an object");
+    node = &next;
+  }
+  (*node)[parts.back()] = value;
+  return key;
+}
+
+Config loadConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::ifstream in(path);
+  if (!fs::is_regular_file(path, ec) || !in) throw InputError(path + ": cannot be read");
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    // Drop nlohmann's "[json.exception.parse_error.101] " tag: the position is what helps.
+    std::string what = e.what();
+    what = what.substr(what.find(']') + 2);
+    throw InputError(path + ": malformed JSON: " + what);
+  }
+  if (!doc.is_object()) throw InputError(path + ": must hold a JSON object");
+  std::vector<std::string> set_keys;
+  try {
+    for (const auto& o : overrides) set_keys.push_back(applyOverride(doc, o));
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
+  try {
+    return parseConfig(doc, fs::path(path).parent_path().string());
+  } catch (const InputError& e) {
+    std::string what = e.what();
+    for (const auto& key : set_keys) {
+      const bool from_set = what.rfind(key, 0) == 0 && what.size() > key.size() &&
+                            std::string(":.[").find(what[key.size()]) != std::string::npos;
+      if (from_set) {
+        what = "--set " + what;
+        break;
+      }
+    }
+    throw InputError(path + ": " + what);
+  }
+}
+
+}  // namespace mpc

@@ -1,0 +1,98 @@
+// A benchmark run as data: the scenario, the OCP, the task, the pushes and
+// the solver with its budget, read from a JSON config (configs/README.md
+// documents every key and its default). Parsing checks everything a run
+// needs, the model file included, so a run never starts on bad input.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "problems/ocp.h"
+
+namespace mpc {
+
+// Bad input from the user (config, --set, command line): the CLI exits 2.
+// The message names the file and the key path.
+class InputError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+const char* const kScenarioNames[] = {"circle", "disturbance"};
+
+// The paper's task: p(t) = center + (0, r sin(w s), r (1 - cos(w s))), s = t - start_s.
+struct TaskConfig {
+  Eigen::Vector3d center_m{0.6, 0.0, 0.155};
+  double radius_m = 0.15;
+  double omega_rad_s = 2.0;
+  double start_s = 2.0;
+  double score_from_s = 2.0;
+  double score_to_s = 17.0;
+};
+
+struct Push {
+  double start_s = 0;
+  double duration_s = 0;
+  Eigen::Vector3d force_n = Eigen::Vector3d::Zero();
+};
+
+struct DisturbanceConfig {
+  std::string body = "link7";
+  std::vector<Push> pushes;
+};
+
+enum class BudgetMode { Iterations, WallClock, EqualCompute };
+const char* toString(BudgetMode mode);
+
+struct BudgetConfig {
+  BudgetMode mode = BudgetMode::Iterations;
+  int iterations = 8;     // the count (iterations), or a cap (wall_clock)
+  double wall_us = 1000;  // the deadline (wall_clock), or the time to match (equal_compute)
+  double tolerance = 0;   // 0: never stop early
+};
+
+struct SolverConfig {
+  std::string name = "agd";
+  nlohmann::json params = nlohmann::json::object();  // resolved: the solver's full parameter set
+  BudgetConfig budget;
+  bool feedback = false;
+  int warmup_iterations = 10000;
+  double warmup_tolerance = 1e-8;
+};
+
+struct Config {
+  std::string scenario = "circle";
+  double duration_s = 17.0;
+  std::string model;  // resolved path
+  std::string provider = "analytic";
+  OcpSettings ocp;  // weights and x_ref resolved to full vectors
+  Vec initial_q;
+  TaskConfig task;
+  DisturbanceConfig disturbance;
+  SolverConfig solver;
+
+  std::shared_ptr<const ArmModel> arm;               // loaded from model
+  std::shared_ptr<const DynamicsProvider> dynamics;  // provider over arm
+};
+
+// Parses a config document; relative model paths resolve against base_dir.
+// Throws InputError naming the key path ("ocp.dt_s: must be in (0, 1] (got -1)").
+Config parseConfig(const nlohmann::json& doc, const std::string& base_dir);
+
+// The resolved config, every default filled in; parseConfig accepts it back.
+nlohmann::json toJson(const Config& config);
+
+// Applies "key.path=value" to doc: value is JSON, or a plain string when it is
+// not valid JSON. Creates missing objects on the path; returns the key path.
+// Throws InputError on a malformed assignment or a path through a non-object.
+std::string applyOverride(nlohmann::json& doc, const std::string& assignment);
+
+// Reads the file, applies the overrides in order, parses. Errors name the file
+// and the key path, and mark the keys that came from --set.
+Config loadConfig(const std::string& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace mpc

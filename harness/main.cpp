@@ -1,0 +1,66 @@
+// mpcbench: the command line over harness/commands.h. Exit codes: 0 done
+// (a diverged run is a result), 1 a failure producing or writing a result,
+// 2 bad input (command line, config, --set, files), with a one-line message.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <iostream>
+
+#include "harness/commands.h"
+#include "harness/config.h"
+
+namespace {
+
+int error(const std::string& what, int code) {
+  std::string line = what;
+  std::replace(line.begin(), line.end(), '\n', ' ');
+  std::cerr << "mpcbench: " << line << "\n";
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Closed-loop MPC benchmark: AGD, DDP and friends on a torque-controlled arm."};
+  app.require_subcommand(1);
+  std::string config, out;
+  std::vector<std::string> overrides, solvers;
+  auto common = [&](CLI::App* sub) {
+    sub->add_option("config", config, "scenario config (JSON), e.g. configs/circle.json")
+        ->required();
+    sub->add_option("--set", overrides,
+                    "override a config key: key.path=value, value as JSON or a bare string "
+                    "(repeatable)")
+        ->allow_extra_args(false);
+  };
+  CLI::App* run = app.add_subcommand("run", "run the closed loop, write metrics JSON and a CSV");
+  common(run);
+  run->add_option("--out", out, "metrics file (default results/latest/<config stem>.json)");
+  CLI::App* solve =
+      app.add_subcommand("solve", "one OCP solve per solver from the same initial guess");
+  common(solve);
+  solve->add_option("--solvers", solvers, "comma-separated solver names (default: all)")
+      ->delimiter(',');
+  solve->add_option("--out", out, "output file (default results/latest/<config stem>-solve.json)");
+  app.add_subcommand("list", "list solvers, scenarios and dynamics providers");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    if (*run) {
+      const mpc::RunOutput result = mpc::runCommand(config, overrides, out, true);
+      std::cout << mpc::runSummary(result) << "\n";
+    } else if (*solve) {
+      std::cout << mpc::solveCommand(config, solvers, overrides, out) << "\n";
+    } else {
+      std::cout << mpc::listText();
+    }
+  } catch (const mpc::InputError& e) {
+    return error(e.what(), 2);
+  } catch (const std::exception& e) {
+    return error(e.what(), 1);
+  }
+  return 0;
+}

@@ -1,0 +1,36 @@
+// What a closed-loop run records per control cycle, and the statistics the
+// metrics file reports from it (configs/README.md defines each one).
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "harness/config.h"
+
+namespace mpc {
+
+struct CycleRecord {
+  double t_s = 0;
+  Eigen::Vector3d target_m, ee_m;  // the current target; the plant's end-effector site
+  double tracking_error_mm = 0;
+  CostTerms cost;  // on the measured state and the applied torque
+  double solve_time_us = 0;
+  int iterations = 0;
+  Eigen::Vector3d force_n;     // the external force on the disturbance body
+  bool deadline_miss = false;  // solve_time_us > the cycle's deadline
+  bool saturated = false;      // the torque was clamped to its limits
+};
+
+// A JSON number, or null for NaN and infinities (an empty statistic), so a
+// metrics file never depends on how a writer spells a non-finite value.
+nlohmann::json finiteOrNull(double x);
+
+// tracking_error_mm, running_cost, solve_time_us, iterations_per_cycle,
+// time_per_iteration, deadline_misses, torque_saturation_fraction,
+// scored_window_s, scored_cycles and, for runs with pushes, pushes: each
+// push's response measured against `reference`, the same run without pushes.
+nlohmann::json cycleMetrics(const Config& config, const std::vector<CycleRecord>& cycles,
+                            const std::vector<CycleRecord>& reference, double plant_dt_s);
+
+}  // namespace mpc

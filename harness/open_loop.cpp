@@ -1,0 +1,66 @@
+#include "harness/open_loop.h"
+
+#include <algorithm>
+
+#include "harness/build_info.h"
+#include "harness/calibration.h"
+#include "harness/metrics.h"
+#include "harness/scenario.h"
+#include "solvers/registry.h"
+
+namespace mpc {
+
+nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& solvers) {
+  const auto names = solverNames();
+  for (size_t i = 0; i < solvers.size(); ++i) {
+    if (std::find(names.begin(), names.end(), solvers[i]) == names.end()) {
+      std::string valid;
+      for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
+      throw InputError("--solvers: unknown solver '" + solvers[i] + "' (valid: " + valid + ")");
+    }
+    if (std::find(solvers.begin(), solvers.begin() + i, solvers[i]) != solvers.begin() + i)
+      throw InputError("--solvers: '" + solvers[i] + "' is listed twice");
+  }
+
+  const double t0 = c.task.start_s + kOpenLoopDelay_s;
+  Ocp ocp(c.dynamics, c.ocp);
+  Vec x0 = Vec::Zero(ocp.nx());
+  x0.head(ocp.nu()) = c.initial_q;
+  ocp.setInitialState(x0);
+  setNodeTargets(ocp, c.task, t0);
+  const Trajectory guess = Trajectory::constant(ocp, ocp.gravity(c.initial_q));
+
+  nlohmann::json out = {{"t0_s", t0}, {"config", toJson(c)}, {"build", buildInfo()}};
+  const BudgetConfig& b = c.solver.budget;
+  for (const std::string& name : solvers) {
+    SolverConfig sc = c.solver;
+    sc.name = name;
+    sc.params = name == c.solver.name ? c.solver.params : nlohmann::json::object();
+    Budget budget{b.iterations, b.mode == BudgetMode::WallClock ? b.wall_us : 0, b.tolerance};
+    nlohmann::json budget_json = {{"mode", toString(b.mode)}, {"tolerance", b.tolerance}};
+    if (b.mode != BudgetMode::Iterations) budget_json["wall_us"] = b.wall_us;
+    if (b.mode == BudgetMode::EqualCompute) {
+      const Calibration calibration = calibrateIterations(sc, ocp, guess, b.wall_us);
+      budget.iterations = calibration.iterations;
+      budget_json["calibration"] = toJson(calibration);
+    }
+    budget_json["iterations"] = budget.iterations;
+
+    auto solver = makeSolver(name, sc.params);
+    Trajectory t = guess;
+    const SolveResult r = solver->solve(ocp, t, budget);
+    nlohmann::json iterations = nlohmann::json::array();
+    for (const IterationRecord& it : r.trace)
+      iterations.push_back({{"cost", finiteOrNull(it.cost)},
+                            {"grad_norm", finiteOrNull(it.grad_norm)},
+                            {"elapsed_us", it.elapsed_us}});
+    out[name] = {
+        {"iterations", iterations},           {"initial_cost", finiteOrNull(r.initial_cost)},
+        {"final_cost", finiteOrNull(r.cost)}, {"final_grad_norm", finiteOrNull(r.grad_norm)},
+        {"status", toString(r.status)},       {"elapsed_us", r.elapsed_us},
+        {"params", solver->parameters()},     {"budget", budget_json}};
+  }
+  return out;
+}
+
+}  // namespace mpc

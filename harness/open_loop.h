@@ -1,0 +1,24 @@
+// One OCP solve per solver from the same initial guess: the convergence
+// curves behind the paper's per-iteration comparison.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "harness/config.h"
+
+namespace mpc {
+
+// The problem is the paper's initial condition: x0 = (initial_q, 0), u = g(q0)
+// on every node, node k tracking the circle at t0 + k dt with t0 this long
+// after task.start_s (a point on the circle, so the tracking term is active).
+constexpr double kOpenLoopDelay_s = 0.5;
+
+// {solver name: {iterations: [{cost, grad_norm, elapsed_us}], initial_cost,
+// final_cost, status, ...}, "t0_s", "config", "build"}. The config's
+// solver.params go to solver.name; the other solvers get their defaults.
+// Throws InputError naming --solvers on an unknown or repeated name.
+nlohmann::json compareSolvers(const Config& config, const std::vector<std::string>& solvers);
+
+}  // namespace mpc

@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+"""Suboptimality (J_k - J*) / |J*| against iterations and wall time, per solver.
+
+Usage: convergence.py SOLVE_JSON [SOLVE_JSON ...] --out OUT_STEM
+Each SOLVE_JSON is the output of `mpcbench solve`; J* is Ipopt's final cost
+(the lowest final cost of any solver when Ipopt is absent). One row of
+panels per file, so several horizons compare at a glance.
+"""
+import argparse
+
+from common import SOLVER_COLORS, fail, plt, read_json, save
+
+FIRST_ORDER_AND_DDP = ["agd", "gd", "nesterov", "ddp"]
+
+
+def optimum(study):
+    if "ipopt" in study and study["ipopt"].get("final_cost") is not None:
+        return study["ipopt"]["final_cost"]
+    costs = [s["final_cost"] for s in study.values() if isinstance(s, dict) and "final_cost" in s]
+    if not costs:
+        fail("no solver results in the convergence file")
+    return min(costs)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("inputs", nargs="+")
+    parser.add_argument("--out", required=True)
+    args = parser.parse_args()
+
+    fig, axes = plt.subplots(len(args.inputs), 2, figsize=(11, 4 * len(args.inputs)), squeeze=False)
+    for row, path in zip(axes, args.inputs):
+        study = read_json(path)
+        j_star = optimum(study)
+        horizon = study.get("config", {}).get("ocp", {}).get("horizon", "?")
+        dt = study.get("config", {}).get("ocp", {}).get("dt_s", "?")
+        for name in FIRST_ORDER_AND_DDP:
+            if name not in study:
+                continue
+            iterations = study[name]["iterations"]
+            gap = [max((it["cost"] - j_star) / abs(j_star), 1e-16) for it in iterations]
+            k = list(range(1, len(gap) + 1))
+            t_ms = [it["elapsed_us"] * 1e-3 for it in iterations]
+            row[0].loglog(k, gap, label=name, color=SOLVER_COLORS[name])
+            row[1].loglog(t_ms, gap, label=name, color=SOLVER_COLORS[name])
+        row[0].set_xlabel("iteration")
+        row[1].set_xlabel("wall time (ms)")
+        for ax in row:
+            ax.set_ylabel("(J - J*) / |J*|")
+            ax.set_title(f"N = {horizon}, dt = {dt} s, J* = {j_star:.5g} (Ipopt)")
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend()
+    save(fig, args.out)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,213 @@
+// The mpcbench binary as a user runs it: exit codes, messages, files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "solvers/registry.h"
+
+namespace mpc {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kCircle = std::string(MPC_SOURCE_DIR) + "/configs/circle.json";
+
+struct Outcome {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("mpcbench_cli_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs `mpcbench ARGS` from `cwd` (the repo root unless given).
+  Outcome mpcbench(const std::string& args, const fs::path& cwd = MPC_SOURCE_DIR) {
+    const fs::path err = dir_ / "stderr.txt";
+    const std::string command =
+        "cd '" + cwd.string() + "' && " + MPCBENCH_EXE + " " + args + " 2>'" + err.string() + "'";
+    FILE* pipe = popen(command.c_str(), "r");
+    std::string out;
+    char buffer[4096];
+    for (size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
+    const int status = pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, slurp(err)};
+  }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path path = dir_ / name;
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Cli, ListNamesEverySolverScenarioAndProvider) {
+  const Outcome r = mpcbench("list");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::string solvers = "solvers:";
+  for (const auto& n : solverNames()) solvers += " " + n;
+  EXPECT_NE(r.out.find(solvers + "\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("scenarios: circle disturbance\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("providers: analytic mujoco-fd\n"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, EverySubcommandHasHelp) {
+  for (const auto& [sub, option] :
+       {std::pair{"run", "--set"}, {"solve", "--solvers"}, {"list", "--help"}}) {
+    const Outcome r = mpcbench(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.out.find(option), std::string::npos) << sub << ": " << r.out;
+  }
+  EXPECT_EQ(mpcbench("run configs/circle.json --no-such-flag").code, 2);
+}
+
+TEST_F(Cli, SetOverridesReachTheRunAndItsFiles) {
+  const fs::path out = dir_ / "run.json";
+  const Outcome r = mpcbench(
+      "run configs/circle.json --set duration_s=0.2 --set task.score_from_s=0 "
+      "--set solver.name=gd --set solver.budget.iterations=3 "
+      "--set 'task.center_m=[0.5,0,0.3]' --out " +
+      out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto m = nlohmann::json::parse(slurp(out));
+  EXPECT_EQ(m["status"], "ok");
+  EXPECT_EQ(m["solver"], "gd");
+  EXPECT_EQ(m["config"]["solver"]["name"], "gd");
+  EXPECT_EQ(m["config"]["task"]["center_m"], nlohmann::json({0.5, 0, 0.3}));
+  EXPECT_EQ(m["iterations_per_cycle"]["mean"], 3.0);
+  EXPECT_EQ(m["cycles"], 200);
+  EXPECT_EQ(m["time_series"], "run.csv");
+  const std::string csv = slurp(dir_ / "run.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 201);
+  EXPECT_EQ(csv.rfind("t_s,target_x_m,", 0), 0u);
+  EXPECT_FALSE(fs::exists(dir_ / "run.json.tmp"));
+}
+
+TEST_F(Cli, UnknownSetKeyIsAnErrorNamingIt) {
+  const fs::path out = dir_ / "run.json";
+  const Outcome r = mpcbench("run configs/circle.json --set ocp.horizn=3 --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "mpcbench: configs/circle.json: --set ocp.horizn: unknown key\n");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(Cli, BadInputExitsTwoNamingFileAndKeyAndWritesNothing) {
+  std::string valid_solvers;
+  for (const auto& n : solverNames()) valid_solvers += (valid_solvers.empty() ? "" : ", ") + n;
+  struct Case {
+    std::string name, config, expected;  // config empty: the file does not exist
+  };
+  const std::vector<Case> cases = {
+      {"unknown_key", R"({"ocp": {"horizn": 5}})", "ocp.horizn: unknown key"},
+      {"wrong_type", R"({"duration_s": "long"})", "duration_s: must be a number (got \"long\")"},
+      {"dt_zero", R"({"ocp": {"dt_s": 0}})", "ocp.dt_s: must be in (0, 1] (got 0)"},
+      {"dt_negative", R"({"ocp": {"dt_s": -1}})", "ocp.dt_s: must be in (0, 1] (got -1)"},
+      {"horizon_zero", R"({"ocp": {"horizon": 0}})",
+       "ocp.horizon: must be an integer in [1, 1000] (got 0)"},
+      {"negative_iterations", R"({"solver": {"budget": {"iterations": -4}}})",
+       "solver.budget.iterations: must be an integer in [1, 1000000] (got -4)"},
+      {"negative_wall_us", R"({"solver": {"budget": {"wall_us": -5}}})",
+       "solver.budget.wall_us: must be in (0, 1e+07] (got -5)"},
+      {"push_outside", R"({"scenario": "disturbance", "duration_s": 5})",
+       "disturbance.pushes[1]: push from 7 s to 8 s is outside the run (duration_s = 5)"},
+      {"unknown_solver", R"({"solver": {"name": "newton"}})",
+       "solver.name: unknown solver 'newton' (valid: " + valid_solvers + ")"},
+      {"missing_config", "", "cannot be read"},
+      {"malformed", "{\"duration_s\": 3,\n}", "malformed JSON: parse error at line 2"},
+      {"missing_model", R"({"model": "no_such_model.xml"})",
+       "model: model file " + (dir_ / "no_such_model.xml").string() + ": cannot be read"},
+  };
+  for (const Case& c : cases) {
+    const fs::path config =
+        c.config.empty() ? dir_ / "absent.json" : write(c.name + ".json", c.config);
+    const fs::path out = dir_ / (c.name + "_out.json");
+    const Outcome r = mpcbench("run " + config.string() + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << c.name;
+    // One line: the file, then the key path and what is wrong with it.
+    EXPECT_EQ(r.err.rfind("mpcbench: " + config.string() + ": ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(out) || fs::exists(out.string() + ".tmp") ||
+                 fs::exists(dir_ / (c.name + "_out.csv")))
+        << c.name;
+  }
+}
+
+TEST_F(Cli, DivergedRunStillWritesValidJson) {
+  const fs::path out = dir_ / "diverged.json";
+  // Without a tolerance the warm-up iterates, and a 1e30 N m step overflows its rollout.
+  const Outcome r = mpcbench(
+      "run configs/circle.json --set duration_s=2.1 "
+      "--set solver.warmup_tolerance=0 "
+      "--set solver.params.alpha=1e30 --out " +
+      out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string text = slurp(out);
+  const auto m = nlohmann::json::parse(text);
+  EXPECT_EQ(m["status"], "diverged");
+  EXPECT_EQ(m["diverged_at_cycle"], 0);
+  EXPECT_EQ(m["divergence"], "the warm-up solve diverged");
+  EXPECT_EQ(m["cycles"], 0);
+  EXPECT_EQ(text.find("NaN"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir_ / "diverged.csv"));
+}
+
+TEST_F(Cli, SolveRecordsEachSolversIterationsFromOneGuess) {
+  const fs::path out = dir_ / "solve.json";
+  const Outcome r = mpcbench(
+      "solve configs/circle.json --solvers agd,gd "
+      "--set solver.budget.iterations=5 --out " +
+      out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto m = nlohmann::json::parse(slurp(out));
+  EXPECT_EQ(m["t0_s"], 2.5);
+  EXPECT_TRUE(m["build"].contains("git_commit"));
+  EXPECT_FALSE(m.contains("nesterov"));
+  for (const char* name : {"agd", "gd"}) {
+    const auto& s = m.at(name);
+    ASSERT_EQ(s["iterations"].size(), 5u) << name;
+    EXPECT_EQ(s["initial_cost"], m["agd"]["initial_cost"]) << name;
+    EXPECT_EQ(s["final_cost"], s["iterations"].back()["cost"]) << name;
+    EXPECT_EQ(s["status"], "max_iterations") << name;
+    for (size_t k = 1; k < 5; ++k)
+      EXPECT_GE(s["iterations"][k]["elapsed_us"], s["iterations"][k - 1]["elapsed_us"]) << name;
+  }
+  const Outcome bad = mpcbench("solve configs/circle.json --solvers agd,newton --out " +
+                               (dir_ / "bad.json").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--solvers: unknown solver 'newton'"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad.json"));
+}
+
+TEST_F(Cli, DefaultOutputIsResultsLatestUnderTheWorkingDirectory) {
+  const Outcome r =
+      mpcbench("run " + kCircle + " --set duration_s=0.05 --set task.score_from_s=0", dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "results/latest/circle.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "results/latest/circle.csv"));
+}
+
+}  // namespace
+}  // namespace mpc
