@@ -67,3 +67,9 @@ if(TARGET mpcbench)
   target_compile_definitions(unit_tests PRIVATE MPCBENCH_EXE="$<TARGET_FILE:mpcbench>")
   add_dependencies(unit_tests mpcbench)
 endif()
+
+# The regression gate must be able to fail: one AGD iteration with a tiny step
+# has to trip it, naming the metric.
+add_test(NAME Gate.FailsOnADegradedSolver
+  COMMAND sh -c "! /usr/bin/python3 harness/gate.py --mpcbench $<TARGET_FILE:mpcbench> --override agd:solver.budget.iterations=1 --override agd:solver.params.alpha=1e-4 > ${CMAKE_CURRENT_BINARY_DIR}/gate-degraded.log 2>&1 && grep -q 'FAIL circle-agd tracking_error_mm.rms' ${CMAKE_CURRENT_BINARY_DIR}/gate-degraded.log"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

@@ -27,6 +27,24 @@ build: deps
 
 test: build
 	ctest --test-dir $(BUILD) -j $(JOBS) --output-on-failure --timeout 600
+	$(PYTHON) harness/gate.py --mpcbench $(BUILD)/mpcbench
+
+gate: build
+	$(PYTHON) harness/gate.py --mpcbench $(BUILD)/mpcbench
+
+gate-update: build
+	$(PYTHON) harness/gate.py --mpcbench $(BUILD)/mpcbench --update
+
+LATEST := results/latest
+bench: build
+	@mkdir -p $(LATEST)/figures
+	$(BUILD)/microbench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+	  --benchmark_min_time=0.2 --benchmark_out=$(LATEST)/microbench.json --benchmark_out_format=json
+	$(PYTHON) plots/scaling.py $(LATEST)/microbench.json --out $(LATEST)/figures/scaling
+	$(PYTHON) plots/time_split.py $(LATEST)/microbench.json --out $(LATEST)/figures/time_split
+
+reproduce: build
+	harness/reproduce.sh $(BUILD)/mpcbench $(LATEST)
 
 clean:
 	rm -rf $(BUILD) results/latest

@@ -12,8 +12,9 @@ namespace mpc {
 
 // The problem is the paper's initial condition: x0 = (initial_q, 0), u = g(q0)
 // on every node, node k tracking the circle at t0 + k dt with t0 this long
-// after task.start_s (a point on the circle, so the tracking term is active).
-constexpr double kOpenLoopDelay_s = 0.5;
+// after task.start_s. Zero: the circle's start p_des with tracking active,
+// the problem behind the paper's reported costs (its DDP optimum 0.0777).
+constexpr double kOpenLoopDelay_s = 0.0;
 
 // {solver name: {iterations: [{cost, grad_norm, elapsed_us}], initial_cost,
 // final_cost, status, ...}, "t0_s", "config", "build"}. The config's
