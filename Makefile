@@ -39,7 +39,7 @@ LATEST := results/latest
 bench: build
 	@mkdir -p $(LATEST)/figures
 	$(BUILD)/microbench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
-	  --benchmark_min_time=0.2 --benchmark_out=$(LATEST)/microbench.json --benchmark_out_format=json
+	  --benchmark_min_time=0.1 --benchmark_out=$(LATEST)/microbench.json --benchmark_out_format=json
 	$(PYTHON) plots/scaling.py $(LATEST)/microbench.json --out $(LATEST)/figures/scaling
 	$(PYTHON) plots/time_split.py $(LATEST)/microbench.json --out $(LATEST)/figures/time_split
 

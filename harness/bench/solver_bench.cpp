@@ -2,8 +2,11 @@
 // iteration of each solver, one rollout, the cost derivatives, Ipopt to
 // tolerance, and one plant step. Per-iteration benchmarks time a warm solve
 // of kIterations from the same starting point and report the time per
-// iteration, with counters splitting it into derivatives, algebra and rollout.
+// iteration, with counters splitting it into derivatives, algebra and rollout;
+// one whose solve stops early (diverges) is reported as an error, not timed.
 #include <benchmark/benchmark.h>
+
+#include <string>
 
 #include "harness/config.h"
 #include "harness/scenario.h"
@@ -14,13 +17,18 @@ namespace {
 
 constexpr int kIterations = 10;
 const int kHorizons[] = {5, 10, 20, 40, 80};
+constexpr double kLookAhead_s = 0.2;
 
-// The paper OCP at horizon N (dt = 0.04 s as in the paper), tracking the
-// circle from its start, from x0 = (q0, 0) with u = g(q0).
+// The paper OCP at horizon N with the paper's 0.2 s look-ahead (dt = 0.2 / N:
+// the paper's dt = 0.04 at N = 5), tracking the circle from its start, from
+// x0 = (q0, 0) with u = g(q0). A fixed dt = 0.04 would make N = 80 a 3.2 s
+// open-loop rollout that diverges for the first-order solvers, as the
+// authors' AGD does: the per-iteration cost could not be timed.
 struct PaperProblem {
   explicit PaperProblem(int horizon)
       : config(loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/circle.json",
-                          {"ocp.horizon=" + std::to_string(horizon)})),
+                          {"ocp.horizon=" + std::to_string(horizon),
+                           "ocp.dt_s=" + std::to_string(kLookAhead_s / horizon)})),
         ocp(config.dynamics, config.ocp) {
     Vec x0 = Vec::Zero(ocp.nx());
     x0.head(ocp.nu()) = config.initial_q;
@@ -40,9 +48,22 @@ void iteration(benchmark::State& state, const std::string& name, int horizon) {
   SolveTimes split;
   for (auto _ : state) {
     Trajectory t = problem.guess;
+    // Every timed solve is the same computation: what the solver carries over
+    // (AGD's moments, DDP's regularisation) would otherwise make later solves
+    // differ from the first, and diverge in some and not in others.
+    solver->reset();
     const SolveResult r = solver->solve(problem.ocp, t, Budget{kIterations});
-    state.SetIterationTime(r.elapsed_us * 1e-6 / std::max(r.iterations, 1));
-    const double per = 1.0 / std::max(r.iterations, 1);
+    // A solve that stopped early (diverged, failed) has no time per iteration:
+    // its elapsed time is a partial iteration plus the recovery rollouts.
+    if (r.iterations < kIterations) {
+      state.SkipWithError((std::string(toString(r.status)) + " after " +
+                           std::to_string(r.iterations) + " of " + std::to_string(kIterations) +
+                           " iterations: no time per iteration")
+                              .c_str());
+      return;
+    }
+    state.SetIterationTime(r.elapsed_us * 1e-6 / r.iterations);
+    const double per = 1.0 / r.iterations;
     split.derivatives_us += r.times.derivatives_us * per;
     split.algebra_us += r.times.algebra_us * per;
     split.rollout_us += r.times.rollout_us * per;
