@@ -135,7 +135,9 @@ struct AnalyticData : DynamicsData {
         dof(nv),
         mass(Mat::Zero(nv, nv)),
         qdd(Vec::Zero(nv)),
-        rhs(RowMajorMat::Zero(nv, 3 * nv)) {}
+        rhs(RowMajorMat::Zero(nv, 3 * nv)),
+        held_x(Vec::Zero(2 * nv)),
+        held_u(Vec::Zero(nv)) {}
 
   struct Dof {
     Vec6 S;       // motion axis
@@ -157,6 +159,12 @@ struct AnalyticData : DynamicsData {
     Eigen::Matrix<double, 12, 1> left;  // (U; Bc S - S x* H)
     Eigen::Matrix<double, 3, 12> below;
     Eigen::Matrix<double, 3, 6> above;  // rows: dF/dq_i, dF/dqd_i, and dF/dq_i of the weight
+    // vjp() (which also uses alpha, Fa and dv): with nu the torque-space
+    // adjoint and rho the gravity residual's gradient,
+    Vec6 w, wg;   // sums of nu_i S_i and rho_i S_i over the dof and its ancestors
+    Vec6 P;       // subtree sum of I w
+    Vector3d pg;  // subtree sum of the linear half of I wg
+    Vec6 G;       // subtree sum of v x* (I w) - w x* (I v) - I (v x w)
   };
 
   std::vector<Matrix3d> rot;  // per body, world frame
@@ -165,6 +173,16 @@ struct AnalyticData : DynamicsData {
   Mat mass;  // lower triangle: M, then its factor
   Vec qdd;
   RowMajorMat rhs;  // [dID/dq, dID/dv + D, 1], overwritten with M^-1 times it
+  // The (x, u, dt) that calc()'s results here belong to, when holds_values:
+  // calcDiff() leaves a and F with qdd's part added, and kinematics() a
+  // different q, so both clear it.
+  bool holds_values = false;
+  Vec held_x, held_u;
+  double held_dt = 0;
+
+  bool holds(const VecRef& x, const VecRef& u, double dt) const {
+    return holds_values && held_dt == dt && held_x == x && held_u == u;
+  }
 };
 
 AnalyticDynamics::AnalyticDynamics(std::shared_ptr<const ArmModel> model)
@@ -432,6 +450,84 @@ void AnalyticDynamics::derivatives(AnalyticData& d, double dt) const {
   d.fu.bottomRows(n) = dt * m_inv;
 }
 
+// lambda = (lq, lv) meets v' = v + dt a, q' = q + dt v' as
+//   lambda . dx' = lq . dq + (dt lq + lv) . dv + mu . da,  mu = dt^2 lq + dt lv,
+// and ID(q, v, a) + D v = u gives mu . da = nu . (du - dID/dq dq - (dID/dv + D) dv)
+// with nu = M^-1 mu. So fu^T lambda = nu, and fx^T lambda needs the gradient
+// of phi = nu . ID(q, v, a) at a fixed. Summed over the bodies,
+// phi = sum_k w_k . f_k with w_k = sum of nu_i S_i over k's path and
+// f_k = I_k a_k + v_k x* (I_k v_k). A change of q_j moves the subtree of j
+// rigidly about S_j, and the part of it that moves w, v, a and I along
+// cancels in the dot product; what remains is the parent p's w, v and a
+// staying put: w_k gains w_p x S_j, v_k gains c = v_p x S_j, a_k gains
+// z + c x v_k with z = a_p x S_j + v_p x c (as in derivatives()). Summed
+// over the subtree, with F, P and G the subtree sums of f, I w and
+// v x* (I w) - w x* (I v) - I (v x w):
+//   dphi/dq_j  = (w_p x S_j) . F_j + P_j . z_j + c . G_j,
+//   dphi/dqd_j = S_j . G_j + 2 P_j . c,
+// since a change of qd_j adds S_j to v_k and S_j x v_k - 2 S_j x v_p to a_k.
+// rho . g(q) is the same sum with v = 0 and every a_k = -gravity: c and G
+// vanish, w becomes wg and F_j the subtree's weight.
+void AnalyticDynamics::reverse(AnalyticData& d, double dt, const VecRef& lambda,
+                               const VecRef& rho, Vec& out_x, Vec& out_u) const {
+  const int n = nv();
+  const auto lq = lambda.head(n), lv = lambda.tail(n);
+  out_x.resize(2 * n);
+  out_u = (dt * dt) * lq + dt * lv;
+  solveMass(d.mass, out_u.data(), 1);
+  const Vec& nu = out_u;
+
+  // calc() left a and F without qdd's part; alpha and Fa add it here, so
+  // that the values stay reusable.
+  for (int k = 0; k < n; ++k) {
+    AnalyticData::Dof& dof = d.dof[k];
+    const int parent = dofs_[k].parent;
+    dof.alpha = dof.S * d.qdd[k];
+    dof.w = dof.S * nu[k];
+    dof.wg = dof.S * rho[k];
+    if (parent >= 0) {
+      const AnalyticData::Dof& up = d.dof[parent];
+      dof.alpha += up.alpha;
+      dof.w += up.w;
+      dof.wg += up.wg;
+    }
+    const Vec6 Iw = dof.I * dof.w;
+    dof.Fa = dof.I * dof.alpha;
+    dof.P = Iw;
+    dof.pg = dof.I.m * dof.wg.tail<3>() - cross(dof.I.h, dof.wg.head<3>());
+    dof.G = crossForce(dof.v, Iw) - crossForce(dof.w, dof.I * dof.v) -
+            dof.I * crossMotion(dof.v, dof.w);
+  }
+
+  for (int k = n - 1; k >= 0; --k) {
+    AnalyticData::Dof& dof = d.dof[k];
+    const int parent = dofs_[k].parent;
+    const Vec6 F = dof.F + dof.Fa;
+    const Vec6 weight = spatial(cross(gravity_, dof.Ic.h), -dof.Ic.m * gravity_);
+    // z at v = 0 and a = -gravity is (0; gravity_axis): only linear halves meet it.
+    const Vector3d gravity_axis = cross(dof.S.head<3>(), gravity_);
+    double phi_q, phi_v, gravity_q;
+    if (parent >= 0) {
+      AnalyticData::Dof& up = d.dof[parent];
+      const Vec6 c = crossMotion(up.v, dof.S);
+      const Vec6 z = crossMotion(up.a + up.alpha, dof.S) + crossMotion(up.v, c);
+      phi_q = crossMotion(up.w, dof.S).dot(F) + dof.P.dot(z) + c.dot(dof.G);
+      phi_v = dof.S.dot(dof.G) + 2 * dof.P.dot(c);
+      gravity_q = crossMotion(up.wg, dof.S).dot(weight) + dof.pg.dot(gravity_axis);
+      up.Fa += dof.Fa;
+      up.P += dof.P;
+      up.pg += dof.pg;
+      up.G += dof.G;
+    } else {
+      phi_q = dof.P.tail<3>().dot(gravity_axis);
+      phi_v = dof.S.dot(dof.G);
+      gravity_q = dof.pg.dot(gravity_axis);
+    }
+    out_x[k] = lq[k] - phi_q - gravity_q;
+    out_x[n + k] = dt * lq[k] + lv[k] - phi_v - dofs_[k].damping * nu[k];
+  }
+}
+
 void AnalyticDynamics::factorMass(Mat& m) const {
   for (int k = nv() - 1; k >= 0; --k)
     for (int i = dofs_[k].parent; i >= 0; i = dofs_[i].parent) {
@@ -465,19 +561,42 @@ void AnalyticDynamics::integrate(AnalyticData& d, const VecRef& x, double dt) co
   d.x_next.head(n) = x.head(n) + dt * d.x_next.tail(n);
 }
 
-void AnalyticDynamics::calc(DynamicsData& data, const VecRef& x, const VecRef& u, double dt) const {
-  auto& d = static_cast<AnalyticData&>(data);
+void AnalyticDynamics::values(AnalyticData& d, const VecRef& x, const VecRef& u, double dt) const {
   const int n = nv();
   forwardKinematics(d, x.head(n));
   site(d, false);
   dynamics(d, x.tail(n), u, false);
   integrate(d, x, dt);
+  d.held_x = x;
+  d.held_u = u;
+  d.held_dt = dt;
+  d.holds_values = true;
+}
+
+void AnalyticDynamics::calc(DynamicsData& data, const VecRef& x, const VecRef& u, double dt) const {
+  values(static_cast<AnalyticData&>(data), x, u, dt);
+}
+
+void AnalyticDynamics::ensureCalc(DynamicsData& data, const VecRef& x, const VecRef& u,
+                                  double dt) const {
+  auto& d = static_cast<AnalyticData&>(data);
+  if (!d.holds(x, u, dt)) values(d, x, u, dt);
+}
+
+void AnalyticDynamics::vjp(DynamicsData& data, const VecRef& x, const VecRef& u, double dt,
+                           const VecRef& lambda, const VecRef& rho, Vec& out_x,
+                           Vec& out_u) const {
+  auto& d = static_cast<AnalyticData&>(data);
+  if (!d.holds(x, u, dt)) values(d, x, u, dt);
+  site(d, true);
+  reverse(d, dt, lambda, rho, out_x, out_u);
 }
 
 void AnalyticDynamics::calcDiff(DynamicsData& data, const VecRef& x, const VecRef& u,
                                 double dt) const {
   auto& d = static_cast<AnalyticData&>(data);
   const int n = nv();
+  d.holds_values = false;
   forwardKinematics(d, x.head(n));
   site(d, true);
   dynamics(d, x.tail(n), u, true);
@@ -487,6 +606,7 @@ void AnalyticDynamics::calcDiff(DynamicsData& data, const VecRef& x, const VecRe
 
 void AnalyticDynamics::kinematics(DynamicsData& data, const VecRef& q, bool with_jacobian) const {
   auto& d = static_cast<AnalyticData&>(data);
+  d.holds_values = false;
   forwardKinematics(d, q);
   site(d, with_jacobian);
 }

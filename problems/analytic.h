@@ -13,7 +13,9 @@
 // All spatial quantities live in the world frame (as in Pinocchio), so a change
 // of q_j acts on the subtree of dof j as one rigid motion about S_j, and the
 // derivatives reduce to O(n) per-dof vectors combined by dot products over
-// ancestor pairs (Carpentier & Mansard, RSS 2018).
+// ancestor pairs (Carpentier & Mansard, RSS 2018). vjp() differentiates
+// nu . ID(q, v, a) the same way, by one more pass over the dofs, so the
+// adjoint never forms a Jacobian.
 #pragma once
 
 #include <Eigen/Core>
@@ -39,6 +41,9 @@ class AnalyticDynamics : public DynamicsProvider {
   void calc(DynamicsData& data, const VecRef& x, const VecRef& u, double dt) const override;
   void calcDiff(DynamicsData& data, const VecRef& x, const VecRef& u, double dt) const override;
   void kinematics(DynamicsData& data, const VecRef& q, bool with_jacobian) const override;
+  void ensureCalc(DynamicsData& data, const VecRef& x, const VecRef& u, double dt) const override;
+  void vjp(DynamicsData& data, const VecRef& x, const VecRef& u, double dt, const VecRef& lambda,
+           const VecRef& rho, Vec& out_x, Vec& out_u) const override;
 
  private:
   struct Body {
@@ -67,6 +72,11 @@ class AnalyticDynamics : public DynamicsProvider {
   void dynamics(AnalyticData& d, const VecRef& v, const VecRef& u, bool with_momenta) const;
   void derivatives(AnalyticData& d, double dt) const;
   void integrate(AnalyticData& d, const VecRef& x, double dt) const;
+  // calc()'s work, recorded as done at (x, u, dt).
+  void values(AnalyticData& d, const VecRef& x, const VecRef& u, double dt) const;
+  // vjp()'s products from the values at the step's (x, u, dt).
+  void reverse(AnalyticData& d, double dt, const VecRef& lambda, const VecRef& rho, Vec& out_x,
+               Vec& out_u) const;
   // M = L^T D L in place in its lower triangle (L unit lower triangular below
   // the diagonal, D on it). L(k, i) != 0 only for i an ancestor of k, as in M:
   // the tree leaves no fill-in, and factor and solves visit ancestor pairs only.

@@ -16,6 +16,20 @@ DynamicsData::DynamicsData(int nv)
       gravity(Vec::Zero(nv)),
       gravity_dq(Mat::Zero(nv, nv)) {}
 
+void DynamicsProvider::ensureCalc(DynamicsData& data, const VecRef& x, const VecRef& u,
+                                  double dt) const {
+  calc(data, x, u, dt);
+}
+
+void DynamicsProvider::vjp(DynamicsData& data, const VecRef& x, const VecRef& u, double dt,
+                           const VecRef& lambda, const VecRef& rho, Vec& out_x,
+                           Vec& out_u) const {
+  calcDiff(data, x, u, dt);
+  out_x.noalias() = data.fx.transpose() * lambda;
+  out_x.head(nv()).noalias() -= data.gravity_dq.transpose() * rho;
+  out_u.noalias() = data.fu.transpose() * lambda;
+}
+
 std::unique_ptr<DynamicsProvider> makeDynamicsProvider(const std::string& name,
                                                        std::shared_ptr<const ArmModel> model) {
   if (name == "analytic") return std::make_unique<AnalyticDynamics>(std::move(model));

@@ -49,6 +49,27 @@ class DynamicsProvider {
   // ee_pos at q, and ee_jac when with_jacobian (the terminal node needs no more).
   virtual void kinematics(DynamicsData& data, const VecRef& q, bool with_jacobian) const = 0;
 
+  // What calc() leaves, at (x, u, dt). A provider that records the arguments
+  // its data was last computed at (analytic) does no work when they are
+  // exactly these, as after a rollout through the same data; the default
+  // always calls calc().
+  virtual void ensureCalc(DynamicsData& data, const VecRef& x, const VecRef& u, double dt) const;
+  // The vector-Jacobian products of one step, for an adjoint pass that never
+  // forms fx, fu or dg/dq:
+  //   out_x = fx^T lambda - [ (dg/dq)^T rho ; 0 ],   out_u = fu^T lambda,
+  // at (x, u, dt); lambda (nx) is the adjoint of x_next, rho (nu) the gradient
+  // of a cost in the residual u - g(q), whose q-derivative thus enters out_x
+  // (the OCP's torque term: rho = its lu). out_x and out_u get sizes nx and nu
+  // (no allocation when they have them) and must not alias lambda or rho.
+  // Leaves in data what calc() leaves plus ee_jac, all at (x, u, dt); fx, fu
+  // and gravity_dq are unspecified after it. Calling calc() first is never
+  // required: a provider that records its arguments (analytic) reuses the
+  // values of a calc(), ensureCalc() or vjp() on data at exactly (x, u, dt)
+  // and recomputes them otherwise. The default: calcDiff() and the products
+  // (mujoco-fd uses it).
+  virtual void vjp(DynamicsData& data, const VecRef& x, const VecRef& u, double dt,
+                   const VecRef& lambda, const VecRef& rho, Vec& out_x, Vec& out_u) const;
+
   const ArmModel& model() const { return *model_; }
   int nv() const { return model_->nv(); }
 

@@ -1,5 +1,6 @@
 #include "problems/ocp.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace mpc {
@@ -22,7 +23,9 @@ NodeData::NodeData(std::unique_ptr<DynamicsData> dynamics, int nx, int nu)
       torque_residual(Vec::Zero(nu)) {}
 
 namespace {
-void require(bool ok, const std::string& what) {
+// Takes the message as a C string: building a std::string per call would
+// allocate on every control cycle (setInitialState, setTarget).
+void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(what);
 }
 }  // namespace
@@ -65,7 +68,8 @@ Ocp::Ocp(std::shared_ptr<const DynamicsProvider> dynamics, OcpSettings settings)
 }
 
 void Ocp::setInitialState(const VecRef& x0) {
-  require(x0.size() == nx(), "initial state needs nx = " + std::to_string(nx()) + " entries");
+  if (x0.size() != nx())
+    throw std::invalid_argument("initial state needs nx = " + std::to_string(nx()) + " entries");
   require(x0.allFinite(), "initial state is not finite");
   x0_ = x0;
   derivatives_current_ = false;
@@ -116,6 +120,25 @@ double Ocp::rollout(const std::vector<Vec>& us, std::vector<Vec>& xs) {
   return cost + terminalCost(xs[N]);
 }
 
+// Residuals as terms() leaves them, then l_x = sum_i w_i J_i^T W_i r_i.
+void Ocp::stateGradient(NodeData& n, const VecRef& x, int k, bool terminal) const {
+  const CostWeights& w = settings_.weights;
+  const double ee_w = terminal ? w.ee_tracking_terminal : w.ee_tracking;
+  const double x_w = terminal ? w.state_reg_terminal : w.state_reg;
+  const double scale = terminal ? 1.0 : dt();
+  const DynamicsData& d = *n.dyn;
+  n.state_residual = w.state_w.cwiseProduct(x - settings_.x_ref);
+  n.lx = (scale * x_w) * w.state_w.cwiseProduct(n.state_residual);
+  if (active_[k]) n.lx.head(nv_).noalias() += (scale * ee_w) * d.ee_jac.transpose() *
+                                              (d.ee_pos - targets_[k]);
+}
+
+void Ocp::torqueGradient(NodeData& n, const VecRef& u) const {
+  const CostWeights& w = settings_.weights;
+  n.torque_residual = w.torque_w.cwiseProduct(u - n.dyn->gravity);
+  n.lu = (dt() * w.torque_reg) * w.torque_w.cwiseProduct(n.torque_residual);
+}
+
 void Ocp::costDerivatives(NodeData& n, const VecRef& x, const VecRef& u, int k, bool terminal,
                           bool hessians) const {
   const CostWeights& w = settings_.weights;
@@ -125,14 +148,9 @@ void Ocp::costDerivatives(NodeData& n, const VecRef& x, const VecRef& u, int k, 
   const double scale = terminal ? 1.0 : dt();
   const DynamicsData& d = *n.dyn;
 
-  // Residuals as terms() leaves them, then l_x = sum_i w_i J_i^T W_i r_i.
-  n.state_residual = w.state_w.cwiseProduct(x - settings_.x_ref);
-  n.lx = (scale * x_w) * w.state_w.cwiseProduct(n.state_residual);
-  if (active_[k]) n.lx.head(nv).noalias() += (scale * ee_w) * d.ee_jac.transpose() *
-                                             (d.ee_pos - targets_[k]);
+  stateGradient(n, x, k, terminal);
   if (!terminal) {
-    n.torque_residual = w.torque_w.cwiseProduct(u - d.gravity);
-    n.lu = (scale * w.torque_reg) * w.torque_w.cwiseProduct(n.torque_residual);
+    torqueGradient(n, u);
     // r_u = t .* (u - g(q)): d r_u / dq = -t .* dg/dq.
     n.lx.head(nv).noalias() -= d.gravity_dq.transpose() * n.lu;
   }
@@ -176,6 +194,30 @@ void Ocp::gradient(std::vector<Vec>& grad) {
     lambda_.noalias() += n.dyn->fx.transpose() * lambda_next_;
     lambda_.swap(lambda_next_);
   }
+}
+
+double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us,
+                     std::vector<Vec>& grad) {
+  const int N = horizon();
+  derivatives_current_ = false;
+  NodeData& last = nodes_[N];
+  dynamics_->kinematics(*last.dyn, xs[N].head(nv_), true);
+  stateGradient(last, xs[N], N, true);
+  lambda_next_ = last.lx;
+  double squared = 0;
+  for (int k = N - 1; k >= 0; --k) {
+    NodeData& n = nodes_[k];
+    // rho = lu needs g(q) before the products; they leave the ee_jac that lx needs.
+    dynamics_->ensureCalc(*n.dyn, xs[k], us[k], dt());
+    torqueGradient(n, us[k]);
+    dynamics_->vjp(*n.dyn, xs[k], us[k], dt(), lambda_next_, n.lu, lambda_, grad[k]);
+    stateGradient(n, xs[k], k, false);
+    grad[k] += n.lu;
+    lambda_ += n.lx;
+    lambda_.swap(lambda_next_);
+    squared += grad[k].squaredNorm();
+  }
+  return std::sqrt(squared);
 }
 
 CostTerms Ocp::runningTerms(const VecRef& x, const VecRef& u, const Eigen::Vector3d& target,

@@ -4,7 +4,7 @@
 //   l   = w_ee/2 |p_ee(q) - p_k|^2 + w_x/2 |s .* (x - x_ref)|^2 + w_u/2 |t .* (u - g(q))|^2,
 //   l_N = w_ee/2 |p_ee(q) - p_N|^2 + w_x/2 |s .* (x - x_ref)|^2,
 // where the tracking term of node k is switched off while the task is idle.
-// Solvers see it through rollout, step, calcDiff and the adjoint gradient.
+// Solvers see it through rollout, step, calcDiff and the adjoint gradients.
 #pragma once
 
 #include <memory>
@@ -77,6 +77,13 @@ class Ocp {
   // dJ/du_k by the adjoint pass over the last calcDiff; throws std::logic_error
   // when the problem changed since then.
   void gradient(std::vector<Vec>& grad);
+  // dJ/du_k at (xs, us) into grad (N vectors of nu entries), by the adjoint
+  // pass with the dynamics' vector-Jacobian products: no Jacobian is formed,
+  // and a node's dynamics values are reused when its data holds them at
+  // (xs[k], us[k]), as after rollout(us, xs). Returns |dJ/dU|. It leaves in
+  // the nodes lu and an lx without the -dg/dq^T lu term, so gradient(grad)
+  // needs a new calcDiff after it.
+  double gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std::vector<Vec>& grad);
   const NodeData& node(int k) const { return nodes_[k]; }
   // Node k's cost derivatives alone, from the kinematics and gravity terms the
   // last calcDiff left in node(k).dyn (calcDiff's cost part, for benchmarks).
@@ -96,6 +103,11 @@ class Ocp {
                   bool active, bool terminal) const;
   void costDerivatives(NodeData& n, const VecRef& x, const VecRef& u, int k, bool terminal,
                        bool hessians) const;
+  // The two parts of the cost gradient that both gradients share: lx from the
+  // tracking (ee_pos, ee_jac) and state terms; lu of the torque term (from
+  // gravity), whose q-derivative -dg/dq^T lu each adds its own way.
+  void stateGradient(NodeData& n, const VecRef& x, int k, bool terminal) const;
+  void torqueGradient(NodeData& n, const VecRef& u) const;
 
   std::shared_ptr<const DynamicsProvider> dynamics_;
   OcpSettings settings_;

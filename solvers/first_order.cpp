@@ -1,7 +1,5 @@
 #include "solvers/first_order.h"
 
-#include <cmath>
-
 namespace mpc {
 
 double timedRollout(Ocp& ocp, const std::vector<Vec>& us, std::vector<Vec>& xs, SolveTimes& t) {
@@ -14,13 +12,9 @@ double timedRollout(Ocp& ocp, const std::vector<Vec>& us, std::vector<Vec>& xs, 
 double timedGradient(Ocp& ocp, const std::vector<Vec>& xs, const std::vector<Vec>& us,
                      std::vector<Vec>& grad, SolveTimes& t) {
   Stopwatch clock;
-  ocp.calcDiff(xs, us, false);
-  t.derivatives_us += clock.lap();
-  ocp.gradient(grad);
-  double squared = 0;
-  for (const Vec& g : grad) squared += g.squaredNorm();
-  t.algebra_us += clock.us();
-  return std::sqrt(squared);
+  const double norm = ocp.gradient(xs, us, grad);
+  t.derivatives_us += clock.us();
+  return norm;
 }
 
 void resizeControls(const Ocp& ocp, std::vector<Vec>& v) {

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <stdexcept>
 
@@ -298,6 +299,131 @@ TEST_P(AnalyticModels, DerivativesMatchFiniteDifferences) {
     auto kin = provider_->createData();
     provider_->kinematics(*kin, x.head(n_), true);
     EXPECT_LE(relativeError(kin->ee_jac, data_->ee_jac), 1e-14) << "trial " << trial;
+  }
+}
+
+Vec gaussian(std::mt19937& rng, int size) {
+  std::normal_distribution<> normal;
+  Vec v(size);
+  for (auto& x : v) x = normal(rng);
+  return v;
+}
+
+// vjp()'s products from the Jacobians calcDiff() forms, for one (x, u, dt).
+struct Products {
+  Vec x, u;
+};
+Products fromJacobians(const DynamicsData& d, const Vec& lambda, const Vec& rho) {
+  const int n = static_cast<int>(rho.size());
+  Products p{d.fx.transpose() * lambda, d.fu.transpose() * lambda};
+  p.x.head(n) -= d.gravity_dq.transpose() * rho;
+  return p;
+}
+
+// out_x less lambda's identity part (lq, dt lq + lv), which would hide errors
+// in the rest, as the derivative test does with fx's blocks.
+Vec withoutIdentity(const Vec& out_x, const Vec& lambda, double dt) {
+  const int n = static_cast<int>(lambda.size()) / 2;
+  Vec r = out_x;
+  r.head(n) -= lambda.head(n);
+  r.tail(n) -= dt * lambda.head(n) + lambda.tail(n);
+  return r;
+}
+
+TEST_P(AnalyticModels, VectorJacobianProductsMatchTheJacobians) {
+  Sampler sample(*arm_, 4);
+  std::mt19937 rng(5);
+  const double dt = 0.05, tolerance = 1e-10;
+  auto reference = provider_->createData();
+  for (int trial = 0; trial < 20; ++trial) {
+    const Vec x = sample.x(), u = sample.u();
+    provider_->calcDiff(*reference, x, u, dt);
+    const Vec lambda = gaussian(rng, 2 * n_), rho = gaussian(rng, n_);
+    // Each adjoint alone, so that neither part's error can hide in the other's.
+    const Vec zero_lambda = Vec::Zero(2 * n_), zero_rho = Vec::Zero(n_);
+    for (const auto& [l, r] : {std::pair{lambda, zero_rho}, std::pair{zero_lambda, rho},
+                               std::pair{lambda, rho}}) {
+      auto data = provider_->createData();
+      Vec out_x, out_u;
+      provider_->vjp(*data, x, u, dt, l, r, out_x, out_u);
+      const Products expected = fromJacobians(*reference, l, r);
+      EXPECT_LE(relativeError(withoutIdentity(out_x, l, dt), withoutIdentity(expected.x, l, dt)),
+                tolerance)
+          << "trial " << trial;
+      EXPECT_LE(relativeError(out_u, expected.u), tolerance) << "trial " << trial;
+      EXPECT_LE(relativeError(data->x_next, reference->x_next), 1e-14) << "trial " << trial;
+      EXPECT_LE(relativeError(data->gravity, reference->gravity), 1e-14) << "trial " << trial;
+      EXPECT_LE((data->ee_pos - reference->ee_pos).norm(), 1e-14) << "trial " << trial;
+      EXPECT_LE(relativeError(data->ee_jac, reference->ee_jac), 1e-14) << "trial " << trial;
+    }
+  }
+}
+
+// vjp() and ensureCalc() reuse what the data holds only when it was computed
+// at exactly their (x, u, dt): each case below leaves the data at something
+// else, which reused would give wrong products or values.
+TEST_P(AnalyticModels, VectorJacobianProductsReuseOnlyWhatIsCurrent) {
+  Sampler sample(*arm_, 6);
+  std::mt19937 rng(7);
+  const double dt = 0.05;
+  const Vec x = sample.x(), u = sample.u(), other_x = sample.x(), other_u = sample.u();
+  Vec changed_v = x;
+  changed_v[2 * n_ - 1] += 0.1;
+  const Vec lambda = gaussian(rng, 2 * n_), rho = gaussian(rng, n_);
+  auto reference = provider_->createData();
+  provider_->calcDiff(*reference, x, u, dt);
+  const Products expected = fromJacobians(*reference, lambda, rho);
+
+  const std::pair<const char*, std::function<void(DynamicsData&)>> before[] = {
+      {"nothing", [](DynamicsData&) {}},
+      {"calc at the point", [&](DynamicsData& d) { provider_->calc(d, x, u, dt); }},
+      {"calc at another x", [&](DynamicsData& d) { provider_->calc(d, other_x, u, dt); }},
+      {"calc at another v", [&](DynamicsData& d) { provider_->calc(d, changed_v, u, dt); }},
+      {"calc at another u", [&](DynamicsData& d) { provider_->calc(d, x, other_u, dt); }},
+      {"calc at another dt", [&](DynamicsData& d) { provider_->calc(d, x, u, 2 * dt); }},
+      {"calc, then calcDiff at the point",
+       [&](DynamicsData& d) {
+         provider_->calc(d, x, u, dt);
+         provider_->calcDiff(d, x, u, dt);
+       }},
+      {"kinematics after calc",
+       [&](DynamicsData& d) {
+         provider_->calc(d, x, u, dt);
+         provider_->kinematics(d, other_x.head(n_), true);
+       }},
+      // Other adjoints: reusing the values must not reuse the last products.
+      {"vjp at the point",
+       [&](DynamicsData& d) {
+         Vec ox, ou;
+         provider_->vjp(d, x, u, dt, rho.replicate(2, 1), lambda.head(n_), ox, ou);
+       }},
+      {"vjp at another x",
+       [&](DynamicsData& d) {
+         Vec ox, ou;
+         provider_->vjp(d, other_x, u, dt, lambda, rho, ox, ou);
+       }},
+  };
+  for (const auto& [what, prepare] : before) {
+    auto data = provider_->createData();
+    prepare(*data);
+    Vec out_x, out_u;
+    provider_->vjp(*data, x, u, dt, lambda, rho, out_x, out_u);
+    EXPECT_LE(relativeError(withoutIdentity(out_x, lambda, dt),
+                            withoutIdentity(expected.x, lambda, dt)),
+              1e-10)
+        << "after " << what;
+    EXPECT_LE(relativeError(out_u, expected.u), 1e-10) << "after " << what;
+    EXPECT_LE(relativeError(data->x_next, reference->x_next), 1e-14) << "after " << what;
+    EXPECT_LE(relativeError(data->gravity, reference->gravity), 1e-14) << "after " << what;
+    EXPECT_LE((data->ee_pos - reference->ee_pos).norm(), 1e-14) << "after " << what;
+    EXPECT_LE(relativeError(data->ee_jac, reference->ee_jac), 1e-14) << "after " << what;
+
+    auto values = provider_->createData();
+    prepare(*values);
+    provider_->ensureCalc(*values, x, u, dt);
+    EXPECT_LE(relativeError(values->x_next, reference->x_next), 1e-14) << "after " << what;
+    EXPECT_LE(relativeError(values->gravity, reference->gravity), 1e-14) << "after " << what;
+    EXPECT_LE((values->ee_pos - reference->ee_pos).norm(), 1e-14) << "after " << what;
   }
 }
 

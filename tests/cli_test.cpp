@@ -182,7 +182,7 @@ TEST_F(Cli, SolveRecordsEachSolversIterationsFromOneGuess) {
       out.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto m = nlohmann::json::parse(slurp(out));
-  EXPECT_EQ(m["t0_s"], 2.5);
+  EXPECT_EQ(m["t0_s"], 2.0);  // the circle's start
   EXPECT_TRUE(m["build"].contains("git_commit"));
   EXPECT_FALSE(m.contains("nesterov"));
   for (const char* name : {"agd", "gd"}) {

@@ -82,40 +82,94 @@ TEST(Ocp, GaussNewtonBlocksAreExactWhereTheCostIsQuadratic) {
   EXPECT_GE(Eigen::SelfAdjointEigenSolver<Mat>(lxx_gn).eigenvalues().minCoeff(), -1e-12);
 }
 
-TEST(Ocp, AdjointGradientMatchesFiniteDifferencesOfTheRolledOutCost) {
-  for (const char* provider : {"analytic", "mujoco-fd"}) {
-    Ocp ocp = test::paperOcp(provider, 10, 0.02);
-    Trajectory t = test::gravityGuess(ocp);
+// The paper OCP at N = 10, dt = 0.02 and a rolled-out trajectory near the
+// gravity guess.
+struct Rolled {
+  explicit Rolled(const char* provider) : ocp(test::paperOcp(provider, 10, 0.02)) {
+    t = test::gravityGuess(ocp);
     std::mt19937 rng(5);
     for (Vec& u : t.us) u += 0.1 * test::randomTorque(rng, ocp.dynamics().model());
     ocp.rollout(t.us, t.xs);
-    ocp.calcDiff(t.xs, t.us, false);
-    std::vector<Vec> grad(ocp.horizon(), Vec(ocp.nu()));
-    ocp.gradient(grad);
+  }
+  Ocp ocp;
+  Trajectory t;
+};
+
+std::vector<Vec> calcDiffGradient(Ocp& ocp, const std::vector<Vec>& xs,
+                                  const std::vector<Vec>& us) {
+  ocp.calcDiff(xs, us, false);
+  std::vector<Vec> grad(ocp.horizon(), Vec(ocp.nu()));
+  ocp.gradient(grad);
+  return grad;
+}
+
+Vec stacked(const std::vector<Vec>& grad) {
+  Vec all(grad.size() * grad[0].size());
+  const Eigen::Index n = grad[0].size();
+  for (std::size_t k = 0; k < grad.size(); ++k) all.segment(k * n, n) = grad[k];
+  return all;
+}
+
+TEST(Ocp, AdjointGradientsMatchFiniteDifferencesOfTheRolledOutCost) {
+  for (const char* provider : {"analytic", "mujoco-fd"}) {
+    Rolled r(provider);
+    Ocp& ocp = r.ocp;
+    std::vector<Vec> products(ocp.horizon(), Vec(ocp.nu()));
+    ocp.gradient(r.t.xs, r.t.us, products);
+    const std::vector<Vec> jacobians = calcDiffGradient(ocp, r.t.xs, r.t.us);
 
     const double h = 1e-5;
-    std::vector<Vec> xs = t.xs;
-    double worst = 0, scale = 0;
-    for (int k = 0; k < ocp.horizon(); ++k) {
-      Vec fd(ocp.nu());
+    std::vector<Vec> xs = r.t.xs;
+    std::vector<Vec> fd(ocp.horizon(), Vec(ocp.nu()));
+    for (int k = 0; k < ocp.horizon(); ++k)
       for (int i = 0; i < ocp.nu(); ++i) {
-        auto us = t.us;
+        auto us = r.t.us;
         us[k][i] += h;
         const double plus = ocp.rollout(us, xs);
         us[k][i] -= 2 * h;
-        fd[i] = (plus - ocp.rollout(us, xs)) / (2 * h);
+        fd[k][i] = (plus - ocp.rollout(us, xs)) / (2 * h);
       }
-      worst = std::max(worst, (fd - grad[k]).norm());
-      scale = std::max(scale, fd.norm());
-    }
     // mujoco-fd's forward differences carry O(eps) error into the adjoint.
-    EXPECT_LT(worst / scale, std::string(provider) == "analytic" ? 1e-6 : 1e-3) << provider;
+    const double tolerance = std::string(provider) == "analytic" ? 1e-6 : 1e-3;
+    EXPECT_LT(test::relativeError(stacked(jacobians), stacked(fd)), tolerance) << provider;
+    EXPECT_LT(test::relativeError(stacked(products), stacked(fd)), tolerance) << provider;
+  }
+}
+
+// The products' gradient is the Jacobians' one, whether the nodes hold the
+// dynamics values at the point (after its rollout) or at another one.
+TEST(Ocp, ProductGradientMatchesTheCalcDiffGradient) {
+  for (const char* provider : {"analytic", "mujoco-fd"}) {
+    Rolled r(provider);
+    Ocp& ocp = r.ocp;
+    std::vector<Vec> grad(ocp.horizon(), Vec(ocp.nu()));
+    const double norm = ocp.gradient(r.t.xs, r.t.us, grad);
+    const Vec expected = stacked(calcDiffGradient(ocp, r.t.xs, r.t.us));
+    EXPECT_LT(test::relativeError(stacked(grad), expected), 1e-10) << provider;
+    EXPECT_NEAR(norm, expected.norm(), 1e-10 * expected.norm()) << provider;
+
+    // Not a rollout: each node at its own random state, the nodes' data still
+    // at the trajectory's.
+    ocp.rollout(r.t.us, r.t.xs);
+    std::mt19937 rng(8);
+    std::vector<Vec> xs = r.t.xs;
+    for (Vec& x : xs) x = test::randomState(rng, ocp.dynamics().model());
+    ocp.gradient(xs, r.t.us, grad);
+    EXPECT_LT(test::relativeError(stacked(grad), stacked(calcDiffGradient(ocp, xs, r.t.us))),
+              1e-10)
+        << provider;
   }
 }
 
 TEST(Ocp, GradientBeforeCalcDiffIsALogicError) {
   Ocp ocp = test::paperOcp();
   std::vector<Vec> grad(ocp.horizon(), Vec(ocp.nu()));
+  EXPECT_THROW(ocp.gradient(grad), std::logic_error);
+  // The product gradient overwrites the lx and lu gradient(grad) would read.
+  Trajectory t = test::gravityGuess(ocp);
+  ocp.rollout(t.us, t.xs);
+  ocp.calcDiff(t.xs, t.us, false);
+  ocp.gradient(t.xs, t.us, grad);
   EXPECT_THROW(ocp.gradient(grad), std::logic_error);
 }
 
