@@ -4,22 +4,27 @@
 Usage: convergence.py SOLVE_JSON [SOLVE_JSON ...] --out OUT_STEM
 Each SOLVE_JSON is the output of `mpcbench solve`; J* is Ipopt's final cost
 (the lowest final cost of any solver when Ipopt is absent). One row of
-panels per file, so several horizons compare at a glance.
+panels per file, so several horizons compare at a glance. Gaps at or below
+1e-16 (round-off, or a cost a hair under J*) are drawn at 1e-16.
 """
 import argparse
 
 from common import SOLVER_COLORS, fail, plt, read_json, save
 
-FIRST_ORDER_AND_DDP = ["agd", "gd", "nesterov", "ddp"]
+SOLVERS = ["agd", "gd", "nesterov", "ddp", "ipopt"]
+FLOOR = 1e-16
 
 
-def optimum(study):
+def optimum(study, path):
+    """(J*, where it comes from)."""
     if "ipopt" in study and study["ipopt"].get("final_cost") is not None:
-        return study["ipopt"]["final_cost"]
-    costs = [s["final_cost"] for s in study.values() if isinstance(s, dict) and "final_cost" in s]
+        return study["ipopt"]["final_cost"], "Ipopt"
+    costs = {name: s["final_cost"] for name, s in study.items()
+             if isinstance(s, dict) and s.get("final_cost") is not None}
     if not costs:
-        fail("no solver results in the convergence file")
-    return min(costs)
+        fail(f"{path}: no solver results")
+    best = min(costs, key=costs.get)
+    return costs[best], f"lowest: {best}"
 
 
 def main():
@@ -31,14 +36,14 @@ def main():
     fig, axes = plt.subplots(len(args.inputs), 2, figsize=(11, 4 * len(args.inputs)), squeeze=False)
     for row, path in zip(axes, args.inputs):
         study = read_json(path)
-        j_star = optimum(study)
+        j_star, source = optimum(study, path)
         horizon = study.get("config", {}).get("ocp", {}).get("horizon", "?")
         dt = study.get("config", {}).get("ocp", {}).get("dt_s", "?")
-        for name in FIRST_ORDER_AND_DDP:
+        for name in SOLVERS:
             if name not in study:
                 continue
             iterations = study[name]["iterations"]
-            gap = [max((it["cost"] - j_star) / abs(j_star), 1e-16) for it in iterations]
+            gap = [max((it["cost"] - j_star) / abs(j_star), FLOOR) for it in iterations]
             k = list(range(1, len(gap) + 1))
             t_ms = [it["elapsed_us"] * 1e-3 for it in iterations]
             row[0].loglog(k, gap, label=name, color=SOLVER_COLORS[name])
@@ -46,10 +51,12 @@ def main():
         row[0].set_xlabel("iteration")
         row[1].set_xlabel("wall time (ms)")
         for ax in row:
-            ax.set_ylabel("(J - J*) / |J*|")
-            ax.set_title(f"N = {horizon}, dt = {dt} s, J* = {j_star:.5g} (Ipopt)")
+            ax.set_ylabel("suboptimality (J - J*) / |J*|")
+            ax.set_title(f"N = {horizon}, dt = {dt} s; J* = {j_star:.6g} ({source})", fontsize=10)
             ax.grid(True, which="both", alpha=0.3)
-            ax.legend()
+            ax.legend(loc="center right", fontsize=8)
+    fig.suptitle(f"Convergence from u = g(q0): one open-loop solve per solver "
+                 f"(gaps <= {FLOOR:g} drawn at {FLOOR:g})", fontsize=11)
     save(fig, args.out)
 
 

@@ -2,10 +2,14 @@
 """Figure 3: end-effector x, y, z against time, with the target.
 
 Usage: ee_position.py LABEL=RUN.csv [...] --out OUT_STEM
+The target is the first run's. A run labelled ipopt (solved to convergence
+every cycle: the ideal reference) is drawn wide and pale, under the others.
 """
 import argparse
 
-from common import SOLVER_COLORS, plt, read_csv, save
+from common import SOLVER_COLORS, labelled_csvs, plt, save
+
+COLUMNS = [f"{kind}_{axis}_m" for kind in ("ee", "target") for axis in "xyz"]
 
 
 def main():
@@ -13,21 +17,24 @@ def main():
     parser.add_argument("runs", nargs="+", help="LABEL=PATH.csv")
     parser.add_argument("--out", required=True)
     args = parser.parse_args()
+    runs = labelled_csvs(args.runs, COLUMNS)
 
-    fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
-    for n, spec in enumerate(args.runs):
-        label, path = spec.split("=", 1)
-        ts = read_csv(path)
-        for ax, axis in zip(axes, "xyz"):
-            if n == 0:
-                ax.plot(ts["t_s"], ts[f"target_{axis}_m"], "k--", lw=1, label="target")
-            ax.plot(ts["t_s"], ts[f"ee_{axis}_m"], lw=0.9, color=SOLVER_COLORS.get(label),
-                    label=label)
-            ax.set_ylabel(f"{axis} (m)")
-            ax.grid(True, alpha=0.3)
-    axes[0].legend(ncol=4, fontsize=8)
+    fig, axes = plt.subplots(3, 1, figsize=(10, 7.5), sharex=True)
+    for ax, axis in zip(axes, "xyz"):
+        ts = runs[0][1]
+        ax.plot(ts["t_s"], ts[f"target_{axis}_m"], "k--", lw=1, label="target")
+        for label, ts in runs:
+            if label == "ipopt":
+                style = dict(lw=4, alpha=0.3, color="black", zorder=1,
+                             label="ipopt (converged every cycle)")
+            else:
+                style = dict(lw=0.9, color=SOLVER_COLORS.get(label), zorder=2, label=label)
+            ax.plot(ts["t_s"], ts[f"ee_{axis}_m"], **style)
+        ax.set_ylabel(f"{axis} (m)")
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(ncol=len(runs) + 1, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 1.3))
     axes[-1].set_xlabel("time (s)")
-    axes[0].set_title("End-effector position")
+    fig.suptitle("End-effector position on the circle task (base frame)")
     save(fig, args.out)
 
 

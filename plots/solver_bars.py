@@ -1,52 +1,85 @@
 #!/usr/bin/python3
 """Figure 5: tracking error and solve time per solver, paper budgets beside equal compute.
 
-Usage: solver_bars.py --paper RUN.json [...] --equal RUN.json [...] --out OUT_STEM
-Each RUN.json is a metrics file of `mpcbench run`.
+Usage: solver_bars.py --paper RUN.json [...] [--equal RUN.json ...] [--reference RUN.json]
+                      --out OUT_STEM
+Each RUN.json is a metrics file of `mpcbench run`; solve times are medians
+(robust to the odd preempted solve). Bars are labelled with the
+iterations per cycle; a diverged run's bar is marked with the time it
+diverged (its metrics cover the cycles before). --reference (e.g. Ipopt
+solved to convergence every cycle) is drawn as a line on the tracking panel.
 """
 import argparse
 
-from common import plt, read_json, save
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+
+from common import SOLVER_COLORS, fail, plt, read_json, save
 
 
 def by_solver(paths):
-    return {m["solver"]: m for m in (read_json(p) for p in paths)}
+    runs = {}
+    for path in paths:
+        m = read_json(path)
+        if "solver" not in m or "tracking_error_mm" not in m:
+            fail(f"{path}: not a metrics file of `mpcbench run`")
+        runs[m["solver"]] = m
+    return runs
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--paper", nargs="+", required=True)
     parser.add_argument("--equal", nargs="*", default=[])
+    parser.add_argument("--reference")
     parser.add_argument("--out", required=True)
     args = parser.parse_args()
     paper, equal = by_solver(args.paper), by_solver(args.equal)
     solvers = list(paper) + [s for s in equal if s not in paper]
 
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.8))
     width = 0.38
-    for offset, runs, label in ((-width / 2, paper, "paper budget"),
-                                (width / 2, equal, "equal compute (1 ms)")):
-        if not runs:
-            continue
-        xs = [i + offset for i, s in enumerate(solvers) if s in runs]
-        rms = [runs[s]["tracking_error_mm"]["rms"] for s in solvers if s in runs]
-        solve = [runs[s]["solve_time_us"]["mean"] for s in solvers if s in runs]
-        its = [runs[s]["iterations_per_cycle"]["mean"] for s in solvers if s in runs]
-        axes[0].bar(xs, rms, width, label=label)
-        bars = axes[1].bar(xs, solve, width, label=label)
-        for bar, n in zip(bars, its):
-            axes[1].annotate(f"{n:.0f} it", (bar.get_x() + bar.get_width() / 2, bar.get_height()),
-                             ha="center", va="bottom", fontsize=7)
-    for ax, ylabel in zip(axes, ("tracking error rms (mm)", "solve time per cycle, mean (us)")):
+    budgets = ((-width / 2, paper, "paper budget", None),
+               (width / 2, equal, "equal compute (1 ms)", "//"))
+    for offset, runs, _, hatch in budgets:
+        for solver in (s for s in solvers if s in runs):
+            m = runs[solver]
+            x = solvers.index(solver) + offset
+            style = dict(color=SOLVER_COLORS.get(solver, "gray"), hatch=hatch, edgecolor="white")
+            values = (m["tracking_error_mm"]["rms"], m["solve_time_us"]["p50"])
+            for ax, value in zip(axes, values):
+                if value is None:
+                    continue
+                ax.bar(x, value, width, **style)
+                note = f"{m['iterations_per_cycle']['mean']:.0f} it"
+                if m["status"] != "ok":
+                    t = m["diverged_at_cycle"] * m["plant_timestep_s"]
+                    note += f"\ndiverged\nat {t:.1f} s"
+                ax.annotate(note, (x, value), ha="center", va="bottom", fontsize=7)
+    handles = [Patch(facecolor="gray", hatch=hatch, edgecolor="white", label=label)
+               for _, runs, label, hatch in budgets if runs]
+    if args.reference:
+        ref = read_json(args.reference)
+        rms = ref["tracking_error_mm"]["rms"]
+        axes[0].axhline(rms, color="black", lw=0.8, ls="--")
+        handles.append(Line2D([], [], color="black", lw=0.8, ls="--",
+                              label=f"{ref['solver']} converged every cycle ({rms:.1f} mm)"))
+    axes[1].axhline(1000, color="red", lw=0.8, ls=":")
+    axes[0].set_yscale("log")
+    top = max(m["tracking_error_mm"]["rms"] or 0 for runs in (paper, equal) for m in runs.values())
+    axes[0].set_ylim(10, 4 * top)
+    axes[0].set_ylabel("tracking error rms (mm, log scale)")
+    axes[1].set_ylabel("solve time per cycle, median (us)")
+    axes[0].set_title("Circle tracking error, scored window")
+    axes[1].set_title("Solve time (the 1 ms cycle dotted red)")
+    for ax in axes:
         ax.set_xticks(range(len(solvers)))
         ax.set_xticklabels(solvers)
-        ax.set_ylabel(ylabel)
-        ax.grid(True, axis="y", alpha=0.3)
-        ax.legend(fontsize=8)
-    axes[1].axhline(1000, color="red", lw=0.8, ls=":")
-    axes[0].set_title("Circle tracking error")
-    axes[1].set_title("Solve time (1 ms cycle dotted)")
-    save(fig, args.out)
+        ax.set_xlabel("solver")
+        ax.grid(True, axis="y", which="both", alpha=0.3)
+    axes[1].margins(y=0.25)
+    fig.legend(handles=handles, fontsize=8, loc="upper center", ncol=len(handles))
+    save(fig, args.out, rect=(0, 0, 1, 0.93))
 
 
 if __name__ == "__main__":

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# make reproduce: the paper's experiments, figures and a report from one command.
+#
+# Usage: harness/reproduce.sh MPCBENCH OUTDIR
+#
+# Runs the jobs of configs/reproduce.jobs in parallel on the local cores (GNU
+# parallel), each into OUTDIR/runs/ and skipped when up to date (see
+# harness/run_job.sh); draws the figures into OUTDIR/figures/ (PNG and PDF);
+# writes OUTDIR/REPORT.md (plots/report.py) and prints the new run's headline
+# metrics against the committed reference copy, results/reference/.
+# A failed job stops the run (exit 1) and is named with the tail of its log.
+# REPRODUCE_JOBS=FILE runs another job file (e.g. a subset) instead.
+#
+# To refresh the reference after a full successful run (metrics, solve studies
+# gzipped, the report and the PNGs; no CSV, no PDF):
+#   rm -rf results/reference && mkdir -p results/reference/runs results/reference/figures
+#   cp results/latest/REPORT.md results/reference/
+#   cp results/latest/figures/*.png results/reference/figures/
+#   cp results/latest/runs/{circle,disturbance}-*.json results/reference/runs/
+#   cp results/latest/microbench.json results/reference/   # when `make bench` made one
+#   for f in results/latest/runs/solve-*.json; do gzip -9 -n -c "$f" > results/reference/runs/$(basename "$f").gz; done
+set -euo pipefail
+
+if [[ $# -ne 2 ]]; then
+  echo "usage: harness/reproduce.sh MPCBENCH OUTDIR" >&2
+  exit 2
+fi
+[[ -x $1 ]] || { echo "reproduce: $1: no such executable (make build)" >&2; exit 2; }
+mpcbench=$(realpath "$1")
+outdir=$(realpath -m "$2")
+root=$(cd "$(dirname "$0")/.." && pwd)
+python=${PYTHON:-/usr/bin/python3}
+jobs_file=${REPRODUCE_JOBS:-configs/reproduce.jobs}
+runs=$outdir/runs figs=$outdir/figures
+cd "$root"
+mkdir -p "$runs" "$figs"
+
+[[ -f $jobs_file ]] || { echo "reproduce: $jobs_file: no such job file" >&2; exit 2; }
+jobs=$(grep -v -e '^[[:space:]]*#' -e '^[[:space:]]*$' "$jobs_file")
+echo "reproduce: $(wc -l <<< "$jobs") jobs of $jobs_file on $(nproc) cores -> $runs"
+start=$SECONDS
+if ! echo "$jobs" |
+  parallel --will-cite --halt soon,fail=1 -j "$(nproc)" harness/run_job.sh "$mpcbench" "$runs" {}; then
+  echo "reproduce: a job failed (named above); no figures or report written" >&2
+  exit 1
+fi
+echo "reproduce: jobs finished in $((SECONDS - start)) s"
+
+plot() { "$python" "plots/$1" "${@:2}"; }
+plot path_under_pushes.py agd="$runs/disturbance-agd.csv" ddp="$runs/disturbance-ddp.csv" \
+  --out "$figs/path_under_pushes"
+plot running_cost.py agd="$runs/circle-agd.csv" ddp="$runs/circle-ddp.csv" --out "$figs/running_cost"
+plot ee_position.py agd="$runs/circle-agd.csv" ddp="$runs/circle-ddp.csv" \
+  ipopt="$runs/circle-ipopt.csv" --out "$figs/ee_position"
+plot convergence.py "$runs/solve-n5.json" "$runs/solve-n20.json" --out "$figs/convergence"
+plot solver_bars.py --paper "$runs"/circle-{agd,gd,nesterov,ddp}.json \
+  --equal "$runs"/circle-{agd,gd,nesterov,ddp}-equal.json --reference "$runs/circle-ipopt.json" \
+  --out "$figs/solver_bars"
+
+plot report.py "$outdir" --reference results/reference
+echo "reproduce: report at $outdir/REPORT.md"

@@ -1,0 +1,437 @@
+#!/usr/bin/python3
+"""Writes OUTDIR/REPORT.md from the result files of `make reproduce`.
+
+Usage: report.py OUTDIR [--reference REFDIR]
+
+Reads OUTDIR/runs/*.json (and *.json.gz): metrics of `mpcbench run` and studies
+of `mpcbench solve`, told apart by their contents; the CSV of the DDP circle
+run; OUTDIR/microbench.json (`make bench`) when present; and links the figures
+in OUTDIR/figures/. Every number in the report comes from these files, except
+the paper's claims (PAPER), labelled as such. With --reference, prints each
+run's headline metrics new / reference (the reference's files have the same
+layout; a missing reference directory is a note, not an error).
+"""
+import argparse
+import glob
+import os
+
+from common import fail, read_csv, read_json
+
+# The paper's claims and the reference measurements of ../shared/reference/paper-setup.md.
+PAPER = {
+    "agd_iterations": (8, ""),
+    "ddp_iterations": (2, " (3 in the recorded data set)"),
+    "speedup": "~4x (AGD/DDP ~0.25)",
+    "speedup_crocoddyl": 0.82,
+    "comparable": "comparable (paper figures 2 and 3)",
+    "pushes": "compliant, keeps tracking (paper figure 1)",
+    "crocoddyl_agd_after_8": 0.42,
+    "crocoddyl_ddp_optimum": 0.0777,
+}
+COMPARABLE = 0.10  # "comparable": within 10 % of DDP (this report's reading of the claim)
+SPEEDUP_BAND = (3.0, 5.0)  # "about 4x"
+BUSY = 1.25  # a run's mean solve time over its median beyond which the machine was busy
+SOLVERS = ["agd", "gd", "nesterov", "ddp", "ipopt"]
+FIGURES = [
+    ("path_under_pushes", "Figure 1: end-effector path under the pushes, AGD and DDP (paper budgets)"),
+    ("running_cost", "Figure 2: running cost over the scored window, AGD and DDP (paper budgets)"),
+    ("ee_position", "Figure 3: end-effector x, y, z against time, with the target and Ipopt's run"),
+    ("convergence", "Figure 4: convergence study, suboptimality against iterations and wall time"),
+    ("solver_bars", "Figure 5: tracking error and solve time per solver, paper budget and equal compute"),
+]
+BENCH_FIGURES = [
+    ("scaling", "Time per iteration against the horizon (`make bench`)"),
+    ("time_split", "Where an iteration's time goes (`make bench`)"),
+]
+
+
+def load(outdir):
+    """({name: metrics}, {name: solve study}) from OUTDIR/runs."""
+    runs, studies = {}, {}
+    paths = sorted(glob.glob(os.path.join(outdir, "runs", "*.json")) +
+                   glob.glob(os.path.join(outdir, "runs", "*.json.gz")))
+    for path in paths:
+        name = os.path.basename(path).split(".json")[0]
+        doc = read_json(path)
+        if "t0_s" in doc:
+            studies[name] = doc
+        elif "tracking_error_mm" in doc:
+            runs[name] = doc
+        else:
+            fail(f"{path}: neither a metrics file nor a solve study")
+    if not runs:
+        fail(f"{outdir}/runs: no result files (run harness/reproduce.sh first)")
+    return runs, studies
+
+
+def kind(m):
+    """'paper', 'equal' or 'reference' (Ipopt solved to convergence)."""
+    if m["solver"] == "ipopt":
+        return "reference"
+    return "equal" if m["budget"]["mode"] == "equal_compute" else "paper"
+
+
+def find(runs, scenario, solver, which):
+    for m in runs.values():
+        if m["scenario"] == scenario and m["solver"] == solver and kind(m) == which:
+            return m
+    fail(f"no {which} run of {solver} on {scenario} in the results")
+
+
+def study_by_horizon(studies):
+    by = {}
+    for name, study in studies.items():
+        missing = [s for s in ("agd", "ddp", "ipopt") if s not in study]
+        if missing:
+            fail(f"{name}: the solve study has no {', '.join(missing)}")
+        by[study["config"]["ocp"]["horizon"]] = study
+    if not by:
+        fail("no solve study (`mpcbench solve`) in the results")
+    return by
+
+
+def num(x, digits=4):
+    if x is None:
+        return "—"
+    if isinstance(x, int):
+        return str(x)
+    return f"{x:.{digits}g}"
+
+
+def ratio_text(a, b):
+    return "—" if a is None or b in (None, 0) else f"{a / b:.3f}"
+
+
+def status_text(m):
+    if m["status"] == "ok":
+        return "ok"
+    t = m["diverged_at_cycle"] * m["plant_timestep_s"]
+    return f"diverged at {t:.2f} s ({m['divergence']})"
+
+
+def budget_text(m):
+    b = m["budget"]
+    if kind(m) == "reference":
+        return f"≤ {b['iterations']} it to {b['tolerance']:g} (ideal reference, not real time)"
+    if b["mode"] == "equal_compute":
+        return f"equal compute {b['wall_us']:g} us → {b['iterations']} it"
+    return f"{b['iterations']} it" if b["mode"] == "iterations" else f"{b['mode']} {b['wall_us']:g} us"
+
+
+def table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines)
+
+
+def ordered(runs, scenario):
+    order = {"paper": 0, "equal": 1, "reference": 2}
+    chosen = [m for m in runs.values() if m["scenario"] == scenario]
+    return sorted(chosen, key=lambda m: (order[kind(m)], SOLVERS.index(m["solver"])
+                                         if m["solver"] in SOLVERS else len(SOLVERS)))
+
+
+def scenario_table(runs, scenario):
+    rows = []
+    for m in ordered(runs, scenario):
+        e, s = m["tracking_error_mm"], m["solve_time_us"]
+        rows.append([m["solver"], budget_text(m), num(e["rms"]), num(e["p95"]), num(e["max"]),
+                     num(m["running_cost"]["mean"]), num(s["mean"]), num(s["p99"]),
+                     num(m["iterations_per_cycle"]["mean"]), num(m["time_per_iteration"]["mean_us"]),
+                     f"{m['deadline_misses']} of {m['cycles']} (> {m['budget']['deadline_us']:g} us)",
+                     f"{100 * m['torque_saturation_fraction']:.2f} %", status_text(m)])
+    return table(["solver", "budget", "tracking rms mm", "p95 mm", "max mm", "running cost mean",
+                  "solve mean us", "solve p99 us", "it/cycle", "us/it", "deadline misses",
+                  "torque saturated", "status"], rows)
+
+
+def push_table(runs):
+    chosen = [m for m in ordered(runs, "disturbance") if m.get("pushes")]
+    if not chosen:
+        return "(no disturbance run with pushes)"
+    header = ["solver", "budget"] + [
+        f"push {n} at {p['start_s']:g} s, ({', '.join(f'{f:g}' for f in p['force_n'])}) N"
+        for n, p in enumerate(chosen[0]["pushes"], 1)]
+    rows = []
+    for m in chosen:
+        cells = []
+        for p in m["pushes"]:
+            if p["peak_deviation_mm"] is None:
+                cells.append("— (diverged before)")
+                continue
+            recovery = f"{p['recovery_time_s']:.3f} s" if p["recovered"] else "not recovered"
+            cells.append(f"{num(p['peak_deviation_mm'])} mm / {recovery}")
+        rows.append([m["solver"], budget_text(m)] + cells)
+    return table(header, rows)
+
+
+def gap(cost, j_star):
+    return (cost - j_star) / abs(j_star)
+
+
+def first_reaching(iterations, j_star, target):
+    """1-based index of the first iteration with a gap <= target, or None."""
+    for k, it in enumerate(iterations, 1):
+        if gap(it["cost"], j_star) <= target:
+            return k
+    return None
+
+
+def convergence_rows(study):
+    j_star = study["ipopt"]["final_cost"]
+    rows = []
+    for name in SOLVERS:
+        if name not in study:
+            continue
+        s = study[name]
+        its = s["iterations"]
+        best = min(range(len(its)), key=lambda k: its[k]["cost"])
+        after = [num(gap(its[k - 1]["cost"], j_star), 3) if len(its) >= k else "—" for k in (1, 2, 8)]
+        rows.append([name, num(s["initial_cost"]), *after, num(gap(s["final_cost"], j_star), 3),
+                     f"{num(gap(its[best]['cost'], j_star), 3)} (it {best + 1})",
+                     f"{s['elapsed_us'] / len(its):.1f}", s["status"]])
+    return j_star, table(["solver", "initial cost", "gap after 1 it", "after 2", "after 8",
+                          f"after {len(study['agd']['iterations'])}", "best gap (at)", "us/it",
+                          "status"], rows)
+
+
+def verdict_comparable(a, b):
+    if a is None or b is None:
+        return "no data"
+    if abs(a / b - 1) <= COMPARABLE:
+        return f"agrees (within {COMPARABLE:.0%})"
+    return f"**differs**: AGD/DDP = {a / b:.2f}"
+
+
+def claims(runs, studies):
+    rows = []
+    agd_eq, ddp_eq = find(runs, "circle", "agd", "equal"), find(runs, "circle", "ddp", "equal")
+    cal_agd, cal_ddp = agd_eq["budget"]["calibration"], ddp_eq["budget"]["calibration"]
+    for name, cal, (claim, note) in (("AGD", cal_agd, PAPER["agd_iterations"]),
+                                     ("DDP", cal_ddp, PAPER["ddp_iterations"])):
+        n = cal["iterations"]
+        rows.append([f"{name} iterations per 1 ms cycle", f"{claim}{note}",
+                     f"{n} (calibrated: {cal['intercept_us']:.1f} us + {cal['per_iteration_us']:.2f} us/it)",
+                     "agrees" if n == claim else f"**differs**: {n}, not {claim}"])
+
+    agd, ddp = find(runs, "circle", "agd", "paper"), find(runs, "circle", "ddp", "paper")
+    slope = cal_agd["per_iteration_us"] / cal_ddp["per_iteration_us"]
+    loop = agd["time_per_iteration"]["mean_us"] / ddp["time_per_iteration"]["mean_us"]
+    speedup = 1 / slope
+    in_band = SPEEDUP_BAND[0] <= speedup <= SPEEDUP_BAND[1]
+    rows.append(["time per iteration, AGD / DDP",
+                 f"{PAPER['speedup']}; Crocoddyl + the authors' AGD on a machine like this "
+                 f"(paper-setup.md): {PAPER['speedup_crocoddyl']}",
+                 f"{slope:.2f} (calibration slopes {cal_agd['per_iteration_us']:.2f} / "
+                 f"{cal_ddp['per_iteration_us']:.2f} us); {loop:.2f} in the paper-budget circle runs "
+                 f"({agd['time_per_iteration']['mean_us']:.1f} / {ddp['time_per_iteration']['mean_us']:.1f} us)",
+                 "agrees" if in_band else f"**differs**: AGD is {speedup:.1f}x faster per iteration, not ~4x"])
+
+    for label, which in (("paper budgets", "paper"), ("equal compute, 1 ms", "equal")):
+        a, d = find(runs, "circle", "agd", which), find(runs, "circle", "ddp", which)
+        ca, cd = a["running_cost"]["mean"], d["running_cost"]["mean"]
+        ta, td = a["tracking_error_mm"]["rms"], d["tracking_error_mm"]["rms"]
+        rows.append([f"running cost, AGD vs DDP ({label}, circle)", PAPER["comparable"],
+                     f"mean {num(ca)} vs {num(cd)} (AGD/DDP {ratio_text(ca, cd)})",
+                     verdict_comparable(ca, cd)])
+        rows.append([f"tracking error rms, AGD vs DDP ({label}, circle)", PAPER["comparable"],
+                     f"{num(ta)} vs {num(td)} mm (AGD/DDP {ratio_text(ta, td)})",
+                     verdict_comparable(ta, td)])
+
+    cells, recovered_all = [], True
+    for solver in ("agd", "ddp"):
+        m, plain = find(runs, "disturbance", solver, "paper"), find(runs, "circle", solver, "paper")
+        pushes = m.get("pushes", [])
+        recovered = sum(p["recovered"] for p in pushes)
+        recovered_all &= m["status"] == "ok" and recovered == len(pushes)
+        peaks = ", ".join(num(p["peak_deviation_mm"], 3) for p in pushes)
+        slowest = max((p["recovery_time_s"] for p in pushes if p["recovered"]), default=None)
+        cells.append(f"{solver.upper()}: {status_text(m)}; peak deviation {peaks} mm; recovered "
+                     f"{recovered} of {len(pushes)} (slowest {num(slowest, 3)} s); tracking rms "
+                     f"{num(m['tracking_error_mm']['rms'])} mm with pushes, "
+                     f"{num(plain['tracking_error_mm']['rms'])} without")
+    rows.append(["behaviour under pushes (paper budgets)", PAPER["pushes"], "<br>".join(cells),
+                 "agrees: both recover after every push and keep tracking" if recovered_all
+                 else "**differs**: not every push is recovered from"])
+
+    for horizon, study in sorted(study_by_horizon(studies).items()):
+        j_star = study["ipopt"]["final_cost"]
+        agd_its, ddp_its = study["agd"]["iterations"], study["ddp"]["iterations"]
+        target = gap(ddp_its[min(2, len(ddp_its)) - 1]["cost"], j_star)
+        reached = first_reaching(agd_its, j_star, target)
+        best = min(gap(it["cost"], j_star) for it in agd_its)
+        after8 = gap(agd_its[min(8, len(agd_its)) - 1]["cost"], j_star)
+        dt = study["config"]["ocp"]["dt_s"]
+        rows.append([f"convergence study, N = {horizon}, dt = {dt:g} s",
+                     f"no open-loop study in the paper; the authors' AGD (paper-setup.md, N = 5): "
+                     f"cost {PAPER['crocoddyl_agd_after_8']} after 8 it vs DDP's optimum "
+                     f"{PAPER['crocoddyl_ddp_optimum']}",
+                     f"J* = {j_star:.6g} (Ipopt). DDP's gap after 2 it: {target:.2g}; AGD's after 8: "
+                     f"{after8:.3g} (cost {agd_its[min(8, len(agd_its)) - 1]['cost']:.4g}), best in "
+                     f"{len(agd_its)}: {best:.3g}",
+                     f"AGD reaches DDP's 2-iteration accuracy after {reached} it" if reached
+                     else f"AGD never reaches DDP's 2-iteration accuracy in {len(agd_its)} it"])
+
+    agd_rt = agd["solve_time_us"]
+    if agd_rt["p99"] <= agd["budget"]["deadline_us"]:
+        verdict = "agrees"
+    elif timing_spread(runs)[1] > BUSY:
+        verdict = "not measurable here: the machine was busy (timing check above)"
+    else:
+        verdict = "**differs**: more than 1 % of the solves exceed the cycle"
+    rows.append([f"1 kHz: AGD's {agd['budget']['iterations']} iterations fit the 1 ms cycle",
+                 "yes (the paper's closed loop runs at 1 kHz)",
+                 f"solve mean {agd_rt['mean']:.0f} us, p99 {agd_rt['p99']:.0f} us, max "
+                 f"{agd_rt['max']:.0f} us; {agd['deadline_misses']} of {agd['cycles']} solves "
+                 f"> {agd['budget']['deadline_us']:g} us", verdict])
+    return table(["claim", "paper", "this run", "verdict"], rows)
+
+
+def ocp_note(outdir, runs):
+    """The OCP's own offset from the circle, measured on the DDP run and Ipopt's."""
+    ddp = find(runs, "circle", "ddp", "paper")
+    ts = read_csv(os.path.join(outdir, "runs", ddp["time_series"]))
+    start, end = ddp["scored_window_s"]
+    window = [i for i, t in enumerate(ts["t_s"]) if start <= t < end]
+    dx = [1e3 * (ts["ee_x_m"][i] - ts["target_x_m"][i]) for i in window]
+    ddp_eq, ipopt = find(runs, "circle", "ddp", "equal"), find(runs, "circle", "ipopt", "reference")
+    return (
+        f"**On the tracking errors.** At the paper's q0 the end effector of this model is "
+        f"{ts['tracking_error_mm'][0]:.1f} mm from the circle's start point (the error at t = 0). "
+        f"The OCP regularises the state towards q0, so its optimum holds the arm off the circle: "
+        f"over the scored window the end effector is {min(dx):.0f} to {max(dx):.0f} mm in front of "
+        f"the circle's plane (x) with DDP. DDP's tracking rms is {ddp['tracking_error_mm']['rms']:.2f} "
+        f"mm at {ddp['budget']['iterations']} iterations per cycle, "
+        f"{ddp_eq['tracking_error_mm']['rms']:.2f} mm at {ddp_eq['budget']['iterations']}, and Ipopt "
+        f"solved to convergence every cycle gives {ipopt['tracking_error_mm']['rms']:.2f} mm: errors "
+        f"of this size are a property of the paper's OCP on this model, not of a solver.")
+
+
+def timing_spread(runs):
+    """(run, its mean over median solve time): the largest among the runs with status ok."""
+    spread = {name: m["solve_time_us"]["mean"] / m["solve_time_us"]["p50"]
+              for name, m in runs.items() if m["status"] == "ok" and m["solve_time_us"]["p50"]}
+    worst = max(spread, key=spread.get)
+    return worst, spread[worst]
+
+
+def build_section(runs):
+    builds = {tuple(sorted(m["build"].items())) for m in runs.values()}
+    lines = []
+    for b in sorted(builds):
+        b = dict(b)
+        dirty = " (uncommitted changes)" if b.get("git_dirty") else ""
+        lines.append(f"- mpcbench from commit `{b.get('git_commit')}`{dirty}, "
+                     f"{b.get('compiler')}, {b.get('build_type')}; CPU {b.get('cpu_model')}, "
+                     f"{b.get('cores')} cores")
+    if len(builds) > 1:
+        lines.append("- **the runs record different source trees** (mpcbench reads git when it "
+                     "runs: the tree changed during the runs, or a stale run was kept)")
+    worst, spread = timing_spread(runs)
+    busy = ("**the machine was busy during these runs: the timing numbers are not representative**"
+            if spread > BUSY else "consistent with a quiet machine")
+    lines.append(f"- timing check: over the runs that finished, a run's mean solve time over its "
+                 f"median is at most {spread:.2f} (`{worst}`; preempted solves make it grow), "
+                 f"{busy} (threshold {BUSY:g})")
+    return "\n".join(lines)
+
+
+def microbench_section(outdir):
+    path = os.path.join(outdir, "microbench.json")
+    if not os.path.exists(path):
+        return None
+    doc = read_json(path)
+    rows = [[b["run_name"], f"{b['real_time']:.4g}", b["time_unit"]]
+            for b in doc.get("benchmarks", []) if b.get("aggregate_name") == "median"]
+    if not rows:
+        return "`microbench.json` holds no median aggregates."
+    date = doc.get("context", {}).get("date", "an unknown date")
+    parts = [f"Medians of `make bench` (`microbench.json`, run on {date}):",
+             table(["benchmark", "median real time", "unit"], rows)]
+    return "\n\n".join(parts + figure_links(outdir, BENCH_FIGURES))
+
+
+def figure_links(outdir, figures):
+    return [f"{caption}\n\n![{caption}](figures/{stem}.png)" for stem, caption in figures
+            if os.path.exists(os.path.join(outdir, "figures", f"{stem}.png"))]
+
+
+def write_report(outdir):
+    runs, studies = load(outdir)
+    scenarios = sorted({m["scenario"] for m in runs.values()})
+    parts = [
+        "# Reproducing \"Accelerated gradient descent for high frequency MPC\"",
+        "Written by `plots/report.py` from the result files beside it (`runs/`, `figures/`); "
+        "`make reproduce` regenerates everything. The jobs ran in parallel, one per core, so "
+        "timing fields also reflect whatever else the machine was running.",
+        "## Machine and build", build_section(runs),
+        "## The paper's claims and this run",
+        f"\"Agrees\" for comparable quantities means within {COMPARABLE:.0%} of DDP; for the "
+        f"speed-up, AGD between {SPEEDUP_BAND[0]:g}x and {SPEEDUP_BAND[1]:g}x faster per iteration. "
+        "Nothing here is tuned to match the paper.",
+        claims(runs, studies), ocp_note(outdir, runs)]
+    for scenario in scenarios:
+        window = next(m for m in runs.values() if m["scenario"] == scenario)["scored_window_s"]
+        parts += [f"## Scenario `{scenario}`",
+                  f"Scored window {window[0]:g} to {window[1]:g} s; solve times over all cycles.",
+                  scenario_table(runs, scenario)]
+        if scenario == "disturbance":
+            parts += ["Per push: peak deviation from the same run without pushes, and the time "
+                      "from the push's end until the deviation stays below its threshold.",
+                      push_table(runs)]
+    parts.append("## Convergence study (`mpcbench solve`, open loop from u = g(q0))")
+    for horizon, study in sorted(study_by_horizon(studies).items()):
+        j_star, rows = convergence_rows(study)
+        parts += [f"N = {horizon}, dt = {study['config']['ocp']['dt_s']:g} s; the gap is "
+                  f"(J - J*) / |J*| with J* = {j_star:.8g}, Ipopt's final cost.", rows]
+    parts += ["## Figures"] + figure_links(outdir, FIGURES)
+    bench = microbench_section(outdir)
+    if bench:
+        parts += ["## Microbenchmarks", bench]
+    path = os.path.join(outdir, "REPORT.md")
+    with open(path, "w") as f:
+        f.write("\n\n".join(parts) + "\n")
+    print(f"wrote {path}")
+    return runs, studies
+
+
+def headline(runs, studies):
+    """{(file, metric): value} of the numbers compared against the reference."""
+    values = {}
+    for name, m in runs.items():
+        values[(name, "tracking rms mm")] = m["tracking_error_mm"]["rms"]
+        values[(name, "solve mean us")] = m["solve_time_us"]["mean"]
+    for name, study in studies.items():
+        for solver in SOLVERS:
+            if solver in study:
+                s = study[solver]
+                values[(name, f"{solver} final cost")] = s["final_cost"]
+                values[(name, f"{solver} us/it")] = s["elapsed_us"] / len(s["iterations"])
+    return values
+
+
+def compare(new, reference):
+    if not os.path.isdir(os.path.join(reference, "runs")):
+        print(f"report: no reference results in {reference}/runs; nothing to compare")
+        return
+    ref = headline(*load(reference))
+    print(f"{'file':<28} {'metric':<20} {'new':>11} {'reference':>11} {'new/ref':>8}")
+    for key, value in new.items():
+        old = ref.get(key)
+        print(f"{key[0]:<28} {key[1]:<20} {num(value):>11} {num(old):>11} {ratio_text(value, old):>8}")
+    for key in sorted(set(ref) - set(new)):
+        print(f"{key[0]:<28} {key[1]:<20} {'(missing)':>11} {num(ref[key]):>11}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("outdir")
+    parser.add_argument("--reference")
+    args = parser.parse_args()
+    runs, studies = write_report(args.outdir)
+    if args.reference:
+        compare(headline(runs, studies), args.reference)
+
+
+if __name__ == "__main__":
+    main()
