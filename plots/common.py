@@ -2,6 +2,7 @@
 import gzip
 import json
 import os
+import re
 import sys
 
 import matplotlib
@@ -70,3 +71,41 @@ def save(fig, out_stem, rect=(0, 0, 1, 1)):
         fig.savefig(f"{out_stem}.{ext}", dpi=150)
     plt.close(fig)
     print(f"wrote {out_stem}.png and .pdf")
+
+
+ITERATION = re.compile(r"^iteration/([^/]+)/N:(\d+)(/|$)")
+TO_US = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
+
+
+def real_time_us(b, path):
+    unit = b.get("time_unit", "ns")
+    if unit not in TO_US or "real_time" not in b:
+        fail(f"{path}: {b.get('name')}: no real_time or unknown time unit {unit!r}")
+    return b["real_time"] * TO_US[unit]
+
+
+def iteration_benchmarks(doc, path, values):
+    """The iteration/<solver>/N:<N> benchmarks of a Google Benchmark file.
+
+    values(b) turns one benchmark entry into a dict of floats. Returns
+    ({(solver, N): values}, {(solver, N): error message}): the _median
+    aggregates when the file has them, else the plain runs' means."""
+    if not isinstance(doc, dict) or not isinstance(doc.get("benchmarks"), list):
+        fail(f"{path}: not Google Benchmark JSON (no 'benchmarks' list)")
+    medians, plain, errors = {}, {}, {}
+    for b in doc["benchmarks"]:
+        m = ITERATION.match(b.get("run_name", b.get("name", "")))
+        if not m:
+            continue
+        key = (m.group(1), int(m.group(2)))
+        if b.get("error_occurred"):
+            errors[key] = b.get("error_message", "error")
+        elif b.get("run_type") != "aggregate":
+            plain.setdefault(key, []).append(values(b))
+        elif b.get("aggregate_name") == "median":
+            medians[key] = values(b)
+    if not medians and plain:
+        print("note: no _median aggregates in the file; using the plain runs' mean")
+        medians = {k: {c: sum(r[c] for r in rows) / len(rows) for c in rows[0]}
+                   for k, rows in plain.items()}
+    return medians, {k: v for k, v in errors.items() if k not in medians}

@@ -14,53 +14,26 @@ budget, so it has no time per iteration) is listed and left out of the fit.
 """
 import argparse
 import math
-import re
 
 import numpy as np
 from matplotlib.lines import Line2D
 from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
-from common import SOLVER_COLORS, fail, plt, read_json, save
+from common import SOLVER_COLORS, fail, iteration_benchmarks, plt, read_json, real_time_us, save
 
 SOLVERS = ["agd", "gd", "nesterov", "ddp"]
-ITERATION = re.compile(r"^iteration/([^/]+)/N:(\d+)(/|$)")
-TO_US = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
 
 
 def iteration_times(doc, path):
-    """({solver: {N: us per iteration}}, {(solver, N): error message}).
-
-    Medians when the file has aggregates, else the plain runs' means."""
-    if not isinstance(doc, dict) or not isinstance(doc.get("benchmarks"), list):
-        fail(f"{path}: not Google Benchmark JSON (no 'benchmarks' list)")
-    medians, plain, errors = {}, {}, {}
-    for b in doc["benchmarks"]:
-        m = ITERATION.match(b.get("run_name", b.get("name", "")))
-        if not m:
-            continue
-        key = (m.group(1), int(m.group(2)))
-        if b.get("error_occurred"):
-            errors[key] = b.get("error_message", "error")
-            continue
-        unit = b.get("time_unit", "ns")
-        if unit not in TO_US or "real_time" not in b:
-            fail(f"{path}: {b.get('name')}: no real_time or unknown time unit {unit!r}")
-        t = b["real_time"] * TO_US[unit]
-        if b.get("run_type") == "aggregate":
-            if b.get("aggregate_name") == "median":
-                medians[key] = t
-        else:
-            plain.setdefault(key, []).append(t)
-    source = medians or {k: sum(v) / len(v) for k, v in plain.items()}
-    if not source:
+    """({solver: {N: us per iteration}}, {(solver, N): error message})."""
+    rows, errors = iteration_benchmarks(doc, path, lambda b: {"t": real_time_us(b, path)})
+    if not rows:
         fail(f"{path}: no timed iteration/<solver>/N:<N> benchmark"
              + (f" ({len(errors)} reported errors)" if errors else ""))
-    if not medians:
-        print("note: no _median aggregates in the file; using the plain runs' mean")
     times = {}
-    for (solver, n), t in source.items():
-        times.setdefault(solver, {})[n] = t
-    return times, {k: v for k, v in errors.items() if k not in source}
+    for (solver, n), row in rows.items():
+        times.setdefault(solver, {})[n] = row["t"]
+    return times, errors
 
 
 def slope(ns, ts):

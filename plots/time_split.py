@@ -16,47 +16,25 @@ import re
 
 from matplotlib.lines import Line2D
 
-from common import fail, plt, read_json, save
+from common import fail, iteration_benchmarks, plt, read_json, real_time_us, save
 
 SOLVERS = ["agd", "gd", "nesterov", "ddp"]
 HORIZONS = [5, 80]
 PARTS = [("derivatives_us", "derivatives (calcDiff / gradient)", "tab:red"),
          ("algebra_us", "algebra (backward pass, update)", "tab:gray"),
          ("rollout_us", "rollout (incl. line search)", "tab:cyan")]
-ITERATION = re.compile(r"^iteration/([^/]+)/N:(\d+)(/|$)")
-TO_US = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
 
 
 def splits(doc, path):
-    """({(solver, N): {counter: us, "total": us}}, {(solver, N): error message}).
-
-    Medians when the file has aggregates, else the plain runs' means."""
-    if not isinstance(doc, dict) or not isinstance(doc.get("benchmarks"), list):
-        fail(f"{path}: not Google Benchmark JSON (no 'benchmarks' list)")
-    medians, plain, errors = {}, {}, {}
-    for b in doc["benchmarks"]:
-        m = ITERATION.match(b.get("run_name", b.get("name", "")))
-        if not m:
-            continue
-        if b.get("error_occurred"):
-            errors[(m.group(1), int(m.group(2)))] = b.get("error_message", "error")
-            continue
+    """({(solver, N): {counter: us, "total": us}}, {(solver, N): error message})."""
+    def values(b):
         missing = [c for c, _, _ in PARTS if c not in b]
         if missing:
             fail(f"{path}: {b['name']}: no counter {', '.join(missing)}")
         row = {c: float(b[c]) for c, _, _ in PARTS}
-        row["total"] = b["real_time"] * TO_US.get(b.get("time_unit", "ns"), float("nan"))
-        key = (m.group(1), int(m.group(2)))
-        if b.get("run_type") == "aggregate":
-            if b.get("aggregate_name") == "median":
-                medians[key] = row
-        else:
-            plain.setdefault(key, []).append(row)
-    if not medians and plain:
-        print("note: no _median aggregates in the file; using the plain runs' mean")
-        medians = {k: {c: sum(r[c] for r in rows) / len(rows) for c in rows[0]}
-                   for k, rows in plain.items()}
-    return medians, {k: v for k, v in errors.items() if k not in medians}
+        row["total"] = real_time_us(b, path)
+        return row
+    return iteration_benchmarks(doc, path, values)
 
 
 def main():

@@ -32,14 +32,6 @@ double gradientNorm(Ocp& ocp, const Trajectory& t) {
   return std::sqrt(squared);
 }
 
-bool finite(const Trajectory& t) {
-  for (const Vec& x : t.xs)
-    if (!x.allFinite()) return false;
-  for (const Vec& u : t.us)
-    if (!u.allFinite()) return false;
-  return true;
-}
-
 // The returned states must be the rollout of the returned controls from x0.
 void expectFeasible(Ocp& ocp, const Trajectory& t) {
   std::vector<Vec> xs(ocp.horizon() + 1);
@@ -273,7 +265,7 @@ TEST(Ddp, AbsurdProblemsNeverReturnNonFiniteTrajectories) {
     ddp.setParameters({{"reg_init", 1e-9}});
     const SolveResult r = ddp.solve(ocp, t, toTolerance(1e-8, 50));
     EXPECT_NE(std::string(toString(r.status)), "unknown") << c.what;
-    EXPECT_TRUE(finite(t)) << c.what;
+    EXPECT_TRUE(test::finite(t)) << c.what;
     if (std::isfinite(r.initial_cost)) {
       EXPECT_TRUE(std::isfinite(r.cost)) << c.what;
       EXPECT_LE(r.cost, r.initial_cost) << c.what;

@@ -8,14 +8,6 @@
 namespace mpc {
 namespace {
 
-bool finite(const Trajectory& t) {
-  for (const Vec& x : t.xs)
-    if (!x.allFinite()) return false;
-  for (const Vec& u : t.us)
-    if (!u.allFinite()) return false;
-  return true;
-}
-
 // Hand-computed ADAM: moments from the gradients so far, bias-corrected with
 // the iteration index k of the current solve.
 std::vector<Vec> adamStep(const std::vector<Vec>& us, const std::vector<std::vector<Vec>>& grads,
@@ -133,7 +125,7 @@ TEST(FirstOrder, AnAbsurdStepEndsWithAStatusAndAFiniteTrajectory) {
     Trajectory t = test::gravityGuess(ocp);
     const SolveResult r = makeSolver(name, {{"alpha", 1e12}})->solve(ocp, t, Budget{200});
     EXPECT_EQ(r.status, SolveStatus::Diverged) << name;
-    EXPECT_TRUE(finite(t)) << name;
+    EXPECT_TRUE(test::finite(t)) << name;
     EXPECT_TRUE(std::isfinite(r.cost)) << name;
   }
 }

@@ -55,6 +55,14 @@ inline Vec randomTorque(std::mt19937& rng, const ArmModel& model) {
   return u;
 }
 
+inline bool finite(const Trajectory& t) {
+  for (const Vec& x : t.xs)
+    if (!x.allFinite()) return false;
+  for (const Vec& u : t.us)
+    if (!u.allFinite()) return false;
+  return true;
+}
+
 inline double relativeError(const Mat& a, const Mat& b) {
   return (a - b).norm() / std::max(b.norm(), 1e-12);
 }
