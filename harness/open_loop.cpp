@@ -10,6 +10,17 @@
 
 namespace mpc {
 
+OpenLoopProblem openLoopProblem(const Config& c) {
+  OpenLoopProblem p{c.task.start_s + kOpenLoopDelay_s, Ocp(c.dynamics, c.ocp), {}};
+  Vec x0 = Vec::Zero(p.ocp.nx());
+  x0.head(p.ocp.nu()) = c.initial_q;
+  p.ocp.setInitialState(x0);
+  setNodeTargets(p.ocp, c.task, p.t0_s);
+  p.guess = Trajectory::constant(p.ocp, p.ocp.gravity(c.initial_q));
+  p.ocp.rollout(p.guess.us, p.guess.xs);
+  return p;
+}
+
 nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& solvers) {
   const auto names = solverNames();
   for (size_t i = 0; i < solvers.size(); ++i) {
@@ -22,13 +33,10 @@ nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& s
       throw InputError("--solvers: '" + solvers[i] + "' is listed twice");
   }
 
-  const double t0 = c.task.start_s + kOpenLoopDelay_s;
-  Ocp ocp(c.dynamics, c.ocp);
-  Vec x0 = Vec::Zero(ocp.nx());
-  x0.head(ocp.nu()) = c.initial_q;
-  ocp.setInitialState(x0);
-  setNodeTargets(ocp, c.task, t0);
-  const Trajectory guess = Trajectory::constant(ocp, ocp.gravity(c.initial_q));
+  OpenLoopProblem problem = openLoopProblem(c);
+  const double t0 = problem.t0_s;
+  Ocp& ocp = problem.ocp;
+  const Trajectory& guess = problem.guess;
 
   nlohmann::json out = {{"t0_s", t0}, {"config", toJson(c)}, {"build", buildInfo()}};
   const BudgetConfig& b = c.solver.budget;

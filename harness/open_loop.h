@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "harness/config.h"
+#include "solvers/solver.h"
 
 namespace mpc {
 
@@ -15,6 +16,15 @@ namespace mpc {
 // after task.start_s. Zero: the circle's start p_des with tracking active,
 // the problem behind the paper's reported costs (its DDP optimum 0.0777).
 constexpr double kOpenLoopDelay_s = 0.0;
+
+struct OpenLoopProblem {
+  double t0_s;
+  Ocp ocp;
+  Trajectory guess;  // u = g(q0) on every node, rolled out
+};
+// The problem above, built from the config (the solve study and the
+// microbenchmarks time the same one).
+OpenLoopProblem openLoopProblem(const Config& config);
 
 // {solver name: {iterations: [{cost, grad_norm, elapsed_us}], initial_cost,
 // final_cost, status, ...}, "t0_s", "config", "build"}. The config's

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "harness/config.h"
-#include "harness/scenario.h"
+#include "harness/open_loop.h"
 #include "solvers/registry.h"
 
 namespace mpc {
@@ -29,17 +29,13 @@ struct PaperProblem {
       : config(loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/circle.json",
                           {"ocp.horizon=" + std::to_string(horizon),
                            "ocp.dt_s=" + std::to_string(kLookAhead_s / horizon)})),
-        ocp(config.dynamics, config.ocp) {
-    Vec x0 = Vec::Zero(ocp.nx());
-    x0.head(ocp.nu()) = config.initial_q;
-    ocp.setInitialState(x0);
-    setNodeTargets(ocp, config.task, config.task.start_s);
-    guess = Trajectory::constant(ocp, ocp.gravity(config.initial_q));
-    ocp.rollout(guess.us, guess.xs);
-  }
+        problem(openLoopProblem(config)),
+        ocp(problem.ocp),
+        guess(problem.guess) {}
   Config config;
-  Ocp ocp;
-  Trajectory guess;
+  OpenLoopProblem problem;
+  Ocp& ocp;
+  Trajectory& guess;
 };
 
 void iteration(benchmark::State& state, const std::string& name, int horizon) {
