@@ -10,21 +10,23 @@ namespace mpc {
 
 void AgdSolver::setParameters(const nlohmann::json& params) {
   Params p(params, "solver.params");
+  Settings next;  // the defaults; assigned only when every parameter is valid
   const double inf = std::numeric_limits<double>::infinity();
-  alpha_ = p.number("alpha", 0.1, 0, inf);
-  beta1_ = p.number("adam_beta1", 0.8, 0, 1 - 1e-12);
-  beta2_ = p.number("adam_beta2", 0.8, 0, 1 - 1e-12);
-  eps_ = p.number("adam_eps", 1e-8, 0, inf);
-  reset_moments_ = p.boolean("reset_moments", false);
+  next.alpha = p.number("alpha", next.alpha, 0, inf);
+  next.beta1 = p.number("adam_beta1", next.beta1, 0, 1 - 1e-12);
+  next.beta2 = p.number("adam_beta2", next.beta2, 0, 1 - 1e-12);
+  next.eps = p.number("adam_eps", next.eps, 0, inf);
+  next.reset_moments = p.boolean("reset_moments", next.reset_moments);
   p.finish();
+  s_ = next;
 }
 
 nlohmann::json AgdSolver::parameters() const {
-  return {{"alpha", alpha_},
-          {"adam_beta1", beta1_},
-          {"adam_beta2", beta2_},
-          {"adam_eps", eps_},
-          {"reset_moments", reset_moments_}};
+  return {{"alpha", s_.alpha},
+          {"adam_beta1", s_.beta1},
+          {"adam_beta2", s_.beta2},
+          {"adam_eps", s_.eps},
+          {"reset_moments", s_.reset_moments}};
 }
 
 void AgdSolver::reset() {
@@ -35,7 +37,7 @@ void AgdSolver::reset() {
 SolveResult AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
   SolveResult result;
   BudgetTracker tracker(budget, result);
-  if (reset_moments_ || static_cast<int>(m_.size()) != ocp.horizon()) reset();
+  if (s_.reset_moments || static_cast<int>(m_.size()) != ocp.horizon()) reset();
   resizeControls(ocp, m_);
   resizeControls(ocp, v_);
   resizeControls(ocp, grad_);
@@ -49,14 +51,14 @@ SolveResult AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
     grad_norm = timedGradient(ocp, t.xs, t.us, grad_, result.times);
     if (tracker.converged(grad_norm)) break;
     Stopwatch clock;
-    const double m_scale = 1.0 / (1.0 - std::pow(beta1_, k + 2));
-    const double v_scale = 1.0 / (1.0 - std::pow(beta2_, k + 2));
+    const double m_scale = 1.0 / (1.0 - std::pow(s_.beta1, k + 2));
+    const double v_scale = 1.0 / (1.0 - std::pow(s_.beta2, k + 2));
     for (int n = 0; n < ocp.horizon(); ++n) {
-      m_[n] = beta1_ * m_[n] + (1 - beta1_) * grad_[n];
-      v_[n] = beta2_ * v_[n] + (1 - beta2_) * grad_[n].cwiseAbs2();
+      m_[n] = s_.beta1 * m_[n] + (1 - s_.beta1) * grad_[n];
+      v_[n] = s_.beta2 * v_[n] + (1 - s_.beta2) * grad_[n].cwiseAbs2();
       previous_us_[n] = t.us[n];
       t.us[n].array() -=
-          alpha_ * (m_scale * m_[n].array()) / ((v_scale * v_[n].array()).sqrt() + eps_);
+          s_.alpha * (m_scale * m_[n].array()) / ((v_scale * v_[n].array()).sqrt() + s_.eps);
     }
     result.times.algebra_us += clock.us();
     const double trial = timedRollout(ocp, t.us, t.xs, result.times);

@@ -22,8 +22,11 @@ class AgdSolver : public Solver {
   void reset() override;
 
  private:
-  double alpha_ = 0.1, beta1_ = 0.8, beta2_ = 0.8, eps_ = 1e-8;
-  bool reset_moments_ = false;
+  struct Settings {  // the defaults are the paper's
+    double alpha = 0.1, beta1 = 0.8, beta2 = 0.8, eps = 1e-8;
+    bool reset_moments = false;
+  };
+  Settings s_;
   std::vector<Vec> m_, v_, grad_, previous_us_;
 };
 

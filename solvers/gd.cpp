@@ -10,18 +10,20 @@ namespace mpc {
 
 void GdSolver::setParameters(const nlohmann::json& params) {
   Params p(params, "solver.params");
-  alpha_ = p.number("alpha", 2e-3, 0, std::numeric_limits<double>::infinity());
-  armijo_ = p.boolean("armijo", false);
-  armijo_c_ = p.number("armijo_c", 1e-4, 0, 1);
-  max_backtracks_ = p.integer("max_backtracks", 30, 0, 100);
+  Settings next;  // the defaults; assigned only when every parameter is valid
+  next.alpha = p.number("alpha", next.alpha, 0, std::numeric_limits<double>::infinity());
+  next.armijo = p.boolean("armijo", next.armijo);
+  next.armijo_c = p.number("armijo_c", next.armijo_c, 0, 1);
+  next.max_backtracks = p.integer("max_backtracks", next.max_backtracks, 0, 100);
   p.finish();
+  s_ = next;
 }
 
 nlohmann::json GdSolver::parameters() const {
-  return {{"alpha", alpha_},
-          {"armijo", armijo_},
-          {"armijo_c", armijo_c_},
-          {"max_backtracks", max_backtracks_}};
+  return {{"alpha", s_.alpha},
+          {"armijo", s_.armijo},
+          {"armijo_c", s_.armijo_c},
+          {"max_backtracks", s_.max_backtracks}};
 }
 
 SolveResult GdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
@@ -39,20 +41,20 @@ SolveResult GdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
     grad_norm = timedGradient(ocp, t.xs, t.us, grad_, result.times);
     if (tracker.converged(grad_norm)) break;
     bool accepted = false;
-    double step = alpha_;
-    for (int i = 0; i <= (armijo_ ? max_backtracks_ : 0) && !accepted; ++i, step *= 0.5) {
+    double step = s_.alpha;
+    for (int i = 0; i <= (s_.armijo ? s_.max_backtracks : 0) && !accepted; ++i, step *= 0.5) {
       Stopwatch clock;
       for (int n = 0; n < ocp.horizon(); ++n) trial_us_[n] = t.us[n] - step * grad_[n];
       result.times.algebra_us += clock.us();
       const double trial = timedRollout(ocp, trial_us_, trial_xs_, result.times);
       accepted = std::isfinite(trial) &&
-                 (!armijo_ || trial <= cost - armijo_c_ * step * grad_norm * grad_norm);
+                 (!s_.armijo || trial <= cost - s_.armijo_c * step * grad_norm * grad_norm);
       if (accepted) cost = trial;
     }
     if (!accepted) {
       // A constant step that blows up diverged; a backtracking search that
       // found no decrease has reached what this step rule can do.
-      armijo_ ? tracker.failed() : tracker.diverged();
+      s_.armijo ? tracker.failed() : tracker.diverged();
       break;
     }
     t.us.swap(trial_us_);

@@ -19,9 +19,12 @@ class GdSolver : public Solver {
   void reset() override {}
 
  private:
-  double alpha_ = 2e-3, armijo_c_ = 1e-4;
-  bool armijo_ = false;
-  int max_backtracks_ = 30;
+  struct Settings {
+    double alpha = 2e-3, armijo_c = 1e-4;
+    bool armijo = false;
+    int max_backtracks = 30;
+  };
+  Settings s_;
   std::vector<Vec> grad_, trial_us_, trial_xs_;
 };
 

@@ -22,7 +22,7 @@ const char* restartName(NesterovSolver::Restart r) {
 
 void NesterovSolver::setParameters(const nlohmann::json& params) {
   Params p(params, "solver.params");
-  alpha_ = p.number("alpha", 2e-3, 0, std::numeric_limits<double>::infinity());
+  alpha_ = p.number("alpha", kDefaultAlpha, 0, std::numeric_limits<double>::infinity());
   const std::string restart = p.string("restart", "gradient");
   if (restart == "none") restart_ = Restart::None;
   else if (restart == "function") restart_ = Restart::Function;

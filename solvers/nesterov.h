@@ -21,7 +21,8 @@ class NesterovSolver : public Solver {
   void reset() override {}
 
  private:
-  double alpha_ = 2e-3;
+  static constexpr double kDefaultAlpha = 2e-3;
+  double alpha_ = kDefaultAlpha;
   Restart restart_ = Restart::Gradient;
   std::vector<Vec> grad_, y_us_, y_xs_, next_us_, next_xs_;
 };
