@@ -195,12 +195,17 @@ class OcpNlp : public Ipopt::TNLP {
 
   // Ipopt calls this at its starting point (iter 0) and after every
   // iteration; iteration i's record pairs its objective with the KKT error
-  // of the iterate it started from, as the other solvers' traces do.
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value, Number inf_pr,
-                             Number inf_du, Number, Number, Number, Number, Number, Index,
-                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  // of the iterate it started from, as the other solvers' traces do. In the
+  // restoration phase the errors Ipopt reports are those of its feasibility
+  // problem, not the OCP's (its inf_du reads ~1000 when a zero-tolerance run
+  // goes on past machine precision), so the KKT error is unknown there: NaN.
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj_value,
+                             Number inf_pr, Number inf_du, Number, Number, Number, Number, Number,
+                             Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
     if (iter > result_.iterations) tracker_.record(obj_value, kkt_error_);
-    kkt_error_ = std::max(inf_pr, inf_du);
+    kkt_error_ = mode == Ipopt::RegularMode ? std::max(inf_pr, inf_du)
+                                            : std::numeric_limits<double>::quiet_NaN();
     // Ipopt enforces max_iter and tol itself; only the wall clock is ours.
     wall_clock_stop_ = !tracker_.mayStart() && result_.status == SolveStatus::WallClock;
     return !wall_clock_stop_;
@@ -216,7 +221,7 @@ class OcpNlp : public Ipopt::TNLP {
   // Ipopt's last iterate's controls; empty when Ipopt ended without one.
   const std::vector<Vec>& finalControls() const { return final_us_; }
   bool stoppedByWallClock() const { return wall_clock_stop_; }
-  // max(inf_pr, inf_du) at the last iterate Ipopt reported.
+  // max(inf_pr, inf_du) at the last iterate Ipopt reported (NaN if unknown).
   double kktError() const { return kkt_error_; }
 
  private:

@@ -161,6 +161,25 @@ TEST(Ipopt, IterationBudgetStopsAfterExactlyThatManyIterations) {
   for (const auto& x : trajectory.xs) EXPECT_TRUE(x.allFinite());
 }
 
+TEST(Ipopt, AZeroToleranceRunPastConvergenceReportsNoFalseKktError) {
+  // With nothing left to gain Ipopt falls into its restoration phase (measured
+  // from iteration 117 on the paper OCP), whose own dual infeasibility of ~1000
+  // is not the OCP's KKT error: the trace must not report it as one. (Back in
+  // regular mode Ipopt's error at the same point reads up to 0.05: restoration
+  // re-estimates the multipliers.)
+  auto ocp = mpc::test::paperOcp();
+  auto trajectory = gravityGuess(ocp);
+  const auto result = mpc::makeSolver("ipopt")->solve(ocp, trajectory, budget(300, 0));
+  ASSERT_GT(result.trace.size(), 20u);
+  int unknown = 0;
+  for (size_t i = 10; i < result.trace.size(); ++i) {
+    if (std::isnan(result.trace[i].grad_norm)) ++unknown;
+    else EXPECT_LT(result.trace[i].grad_norm, 0.1) << "iteration " << i + 1;
+  }
+  EXPECT_GT(unknown, 0) << "the run never entered the restoration phase: this test tests nothing";
+  EXPECT_NEAR(result.cost, result.trace[10].cost, 1e-12);
+}
+
 TEST(Ipopt, WallClockBudgetStopsALongHorizon) {
   auto ocp = circleOcp(mpc::test::arm(), 40, 0.01);
   auto trajectory = gravityGuess(ocp);
