@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "solvers/registry.h"
@@ -156,11 +157,6 @@ TEST(Registry, UnknownSolverListsTheValidOnes) {
   }
 }
 
-}  // namespace
-}  // namespace mpc
-
-namespace mpc {
-namespace {
 
 double ddpOptimum(Ocp& ocp) {
   Trajectory t = test::gravityGuess(ocp);
@@ -182,24 +178,76 @@ TEST(FirstOrder, AgdGetsWithinOnePercentOfDdpsOptimumIn2000Iterations) {
   EXPECT_LT((best - optimum) / optimum, 0.01) << "best " << best << " optimum " << optimum;
 }
 
-TEST(FirstOrder, ConstantStepGdAndNesterovDescendButAreSlowerThanAgd) {
-  // Measured on this OCP: the wrist's small inertia makes it ill-conditioned,
-  // so after 2000 iterations gd is ~0.22 and nesterov ~0.12 against DDP's
-  // 0.084 from 0.29 (AGD's per-coordinate scaling is what handles it). Both
-  // must close a quarter of the gap (gd measured: 39 %), and Nesterov beat gd.
-  Ocp ocp = test::paperOcp();
-  const double optimum = ddpOptimum(ocp);
-  double gap[2];
-  int i = 0;
-  for (const char* name : {"gd", "nesterov"}) {
-    Trajectory t = test::gravityGuess(ocp);
-    const SolveResult r = makeSolver(name)->solve(ocp, t, Budget{2000});
-    EXPECT_EQ(r.status, SolveStatus::MaxIterations) << name;
-    gap[i] = (r.cost - optimum) / optimum;
-    EXPECT_LT(gap[i], 0.75 * (r.initial_cost - optimum) / optimum) << name;
-    ++i;
+// d2J/dU2 at us by central differences of the adjoint gradient.
+Mat hessian(Ocp& ocp, const std::vector<Vec>& us) {
+  const int nu = ocp.nu(), n = ocp.horizon() * nu;
+  std::vector<Vec> xs(ocp.horizon() + 1), grad(ocp.horizon());
+  auto gradient = [&](const std::vector<Vec>& u) {
+    ocp.rollout(u, xs);
+    ocp.gradient(xs, u, grad);
+    Vec g(n);
+    for (int k = 0; k < ocp.horizon(); ++k) g.segment(k * nu, nu) = grad[k];
+    return g;
+  };
+  const double h = 1e-6;
+  Mat H(n, n);
+  for (int j = 0; j < n; ++j) {
+    std::vector<Vec> up = us, down = us;
+    up[j / nu][j % nu] += h;
+    down[j / nu][j % nu] -= h;
+    H.col(j) = (gradient(up) - gradient(down)) / (2 * h);
   }
-  EXPECT_LT(gap[1], gap[0]);
+  return 0.5 * (H + H.transpose());
+}
+
+TEST(FirstOrder, GdAndNesterovAreAsSlowAsTheOcpsCurvaturePredicts) {
+  // The issue asks gd and nesterov for 1 % of DDP's optimum in 2000
+  // iterations. On the quadratic model at the optimum, each eigen-component of
+  // the gap 0.5 lambda c^2 shrinks per iteration by (1 - alpha lambda)^2 under
+  // gd, and at best by (1 - sqrt(alpha lambda))^2 under momentum tuned for
+  // lambda. The light wrist sets the largest lambda (and so the stable alpha),
+  // while most of the gap sits where lambda is ~1e6 times smaller, so neither
+  // can get there: this test checks that model against the solvers.
+  Ocp ocp = test::paperOcp();
+  Trajectory optimum = test::gravityGuess(ocp);
+  const SolveResult ddp = makeSolver("ddp")->solve(ocp, optimum, Budget{30, 0, 1e-8});
+  ASSERT_EQ(ddp.status, SolveStatus::Converged);
+  const int iterations = 2000;
+  Eigen::SelfAdjointEigenSolver<Mat> curvature(hessian(ocp, optimum.us));
+  const Vec& lambda = curvature.eigenvalues();
+  Vec start_offset(lambda.size());
+  const Trajectory start = test::gravityGuess(ocp);
+  for (int j = 0; j < start_offset.size(); ++j)
+    start_offset[j] = start.us[j / ocp.nu()][j % ocp.nu()] - optimum.us[j / ocp.nu()][j % ocp.nu()];
+  const Vec c = curvature.eigenvectors().transpose() * start_offset;
+  auto predictedGap = [&](double alpha, bool ideal_momentum) {
+    double gap = 0;
+    for (int i = 0; i < lambda.size(); ++i) {
+      const double rate = ideal_momentum ? 1 - std::sqrt(alpha * lambda[i]) : 1 - alpha * lambda[i];
+      gap += 0.5 * lambda[i] * c[i] * c[i] * std::pow(rate, 2 * iterations);
+    }
+    return gap / ddp.cost;
+  };
+
+  double measured[2];
+  for (int i = 0; i < 2; ++i) {
+    auto solver = makeSolver(i == 0 ? "gd" : "nesterov");
+    const double alpha = solver->parameters()["alpha"];
+    EXPECT_LT(lambda[lambda.size() - 1] * alpha, 2) << "a stable default step";
+    Trajectory t = test::gravityGuess(ocp);
+    const SolveResult r = solver->solve(ocp, t, Budget{iterations});
+    EXPECT_EQ(r.status, SolveStatus::MaxIterations);
+    measured[i] = (r.cost - ddp.cost) / ddp.cost;
+    const double best_momentum = predictedGap(alpha, true);
+    EXPECT_GT(best_momentum, 0.01) << "1 % is out of reach even with ideal momentum";
+    EXPECT_GT(measured[i], best_momentum) << "ideal momentum " << best_momentum;
+    if (i == 0) {
+      EXPECT_NEAR(measured[0] / predictedGap(alpha, false), 1, 0.1)
+          << "gd " << measured[0] << " predicted " << predictedGap(alpha, false);
+    }
+  }
+  // Measured: gd 149 % above the optimum (predicted 156 %), nesterov 37 %.
+  EXPECT_LT(measured[1], 0.5 * measured[0]);
 }
 
 }  // namespace
