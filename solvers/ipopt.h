@@ -18,8 +18,9 @@
 // rate is only linear; but the dropped terms are small here: on the paper OCP
 // with targets from t = 2.5 s (tests/ipopt_test.cpp) the KKT error falls ~10x
 // per iteration, to 1e-8 in 9 iterations. L-BFGS (6 pairs) on its 105
-// variables needs 738 iterations for 1e-8, and with targets from t = 2 s it
-// stalls at 3.5e-7 after 764.
+// variables reaches 1e-6 after 416 iterations there and then stalls (asked
+// for 1e-8 it fails at 2.3e-6 after 932); with targets from t = 2 s it needs
+// 354 iterations for 1e-6 and 723 for 1e-8.
 //
 // Budget: iterations -> max_iter; tolerance -> tol (Ipopt's scaled KKT
 // error); the wall clock is checked after every iteration by the shared rule

@@ -22,16 +22,21 @@ const char* restartName(NesterovSolver::Restart r) {
 
 void NesterovSolver::setParameters(const nlohmann::json& params) {
   Params p(params, "solver.params");
-  alpha_ = p.number("alpha", kDefaultAlpha, 0, std::numeric_limits<double>::infinity());
-  const std::string restart = p.string("restart", "gradient");
-  if (restart == "none") restart_ = Restart::None;
-  else if (restart == "function") restart_ = Restart::Function;
-  else if (restart == "gradient") restart_ = Restart::Gradient;
+  // Assigned only when every parameter is valid.
+  const double alpha =
+      p.number("alpha", kDefaultAlpha, 0, std::numeric_limits<double>::infinity());
+  const std::string name = p.string("restart", "gradient");
+  Restart restart;
+  if (name == "none") restart = Restart::None;
+  else if (name == "function") restart = Restart::Function;
+  else if (name == "gradient") restart = Restart::Gradient;
   else
     throw std::invalid_argument(p.keyPath("restart") +
                                 ": must be \"none\", \"function\" or \"gradient\" (got \"" +
-                                restart + "\")");
+                                name + "\")");
   p.finish();
+  alpha_ = alpha;
+  restart_ = restart;
 }
 
 nlohmann::json NesterovSolver::parameters() const {

@@ -1,4 +1,4 @@
-// Name -> factory for every solver, so the harness, benchmarks and tests never
+// Name -> factory for every solver, so the harness and benchmarks never
 // include a concrete solver.
 #pragma once
 

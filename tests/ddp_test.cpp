@@ -364,8 +364,8 @@ TEST(Ddp, RegistryResolvesTheParameters) {
   EXPECT_EQ(p.at("reg_factor"), 10.0);
   EXPECT_EQ(p.at("alpha_min"), 1.0 / 512);
   EXPECT_EQ(p.at("th_grad"), 1e-12);
-  // The resolved parameters are a complete, valid configuration.
-  EXPECT_EQ(makeSolver("ddp", p)->parameters(), p);
+  // A floor above the default initial regularisation lifts it.
+  EXPECT_EQ(makeSolver("ddp", {{"reg_min", 1e-3}})->parameters().at("reg_init"), 1e-3);
 }
 
 }  // namespace

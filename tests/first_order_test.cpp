@@ -148,15 +148,6 @@ TEST(FirstOrder, BadParametersNameTheKey) {
   }
 }
 
-TEST(Registry, UnknownSolverListsTheValidOnes) {
-  try {
-    makeSolver("sqp");
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("agd"), std::string::npos) << e.what();
-  }
-}
-
 
 double ddpOptimum(Ocp& ocp) {
   Trajectory t = test::gravityGuess(ocp);

@@ -16,7 +16,7 @@ const std::string kCircle = std::string(MPC_SOURCE_DIR) + "/configs/circle.json"
 const std::string kDisturbance = std::string(MPC_SOURCE_DIR) + "/configs/disturbance.json";
 
 // The circle config cut to a short run that still covers the circle's start
-// at 2 s (AGD runs at ~0.2 ms per cycle; the whole file stays within seconds).
+// at 2 s (AGD takes ~0.1 ms per cycle; the whole file stays within seconds).
 Config shortCircle(double duration_s, std::vector<std::string> overrides = {}) {
   overrides.insert(overrides.begin(), "duration_s=" + std::to_string(duration_s));
   return loadConfig(kCircle, overrides);

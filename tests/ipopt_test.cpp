@@ -76,8 +76,8 @@ TEST(Ipopt, ConvergesToKktToleranceWithVanishingShootingGradient) {
   EXPECT_LE(shootingGradientNorm(ocp, trajectory.us), 1e-6 * initial_gradient);
 }
 
-// L-BFGS needs ~470 iterations for a KKT error of 1e-6 and ~740 for 1e-8
-// (see ipopt.h), so it is held to 1e-6. Its cost may then be off by up to
+// L-BFGS needs ~420 iterations for a KKT error of 1e-6 and then stalls above
+// 1e-6 (see ipopt.h), so it is held to 1e-6. Its cost may then be off by up to
 // |g|^2 / lambda_min(luu) = (1e-6)^2 / 4e-6 = 2.5e-7, 1e-6 of the optimum;
 // the bound leaves a factor 10.
 TEST(Ipopt, GaussNewtonAndLimitedMemoryReachTheSameOptimum) {
