@@ -108,8 +108,9 @@ def describe(label, path, doc):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0],
-                                     epilog="exit status: 0 ok, 1 something SLOWER, 2 bad input")
+    parser = argparse.ArgumentParser(
+        description=__doc__.split("\n")[0],
+        epilog="exit status: 0 ok, 1 something SLOWER or LOST, 2 bad input")
     parser.add_argument("old", help="Google Benchmark JSON before the change")
     parser.add_argument("new", help="Google Benchmark JSON after the change")
     parser.add_argument("--threshold", type=float, default=0.1,

@@ -11,7 +11,7 @@
 namespace mpc {
 
 OpenLoopProblem openLoopProblem(const Config& c) {
-  OpenLoopProblem p{c.task.start_s + kOpenLoopDelay_s, Ocp(c.dynamics, c.ocp), {}};
+  OpenLoopProblem p{c.task.start_s, Ocp(c.dynamics, c.ocp), {}};
   Vec x0 = Vec::Zero(p.ocp.nx());
   x0.head(p.ocp.nu()) = c.initial_q;
   p.ocp.setInitialState(x0);

@@ -32,7 +32,7 @@ class ArmModel {
   const std::string& path() const { return path_; }
   int nv() const { return model_->nv; }
   int eeSite() const { return ee_site_; }
-  // Torque limits from the motors' ctrlrange (symmetric bounds assumed: lower, upper).
+  // Torque limits from the motors' ctrlrange.
   const Eigen::VectorXd& torqueLower() const { return torque_lower_; }
   const Eigen::VectorXd& torqueUpper() const { return torque_upper_; }
   MjDataPtr makeData() const { return MjDataPtr(mj_makeData(model_.get())); }
