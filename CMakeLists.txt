@@ -34,8 +34,6 @@ file(GLOB PROBLEM_SOURCES CONFIGURE_DEPENDS problems/*.cpp)
 add_library(mpc_problems STATIC ${PROBLEM_SOURCES})
 target_include_directories(mpc_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mpc_problems PUBLIC Eigen3::Eigen mujoco::mujoco)
-target_compile_definitions(mpc_problems PUBLIC
-  MPC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" MPC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
 file(GLOB SOLVER_SOURCES CONFIGURE_DEPENDS solvers/*.cpp)
 add_library(mpc_solvers STATIC ${SOLVER_SOURCES})
@@ -46,11 +44,11 @@ file(GLOB HARNESS_SOURCES CONFIGURE_DEPENDS harness/*.cpp)
 list(REMOVE_ITEM HARNESS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/harness/main.cpp)
 add_library(mpc_harness STATIC ${HARNESS_SOURCES})
 target_link_libraries(mpc_harness PUBLIC mpc_solvers)
+target_compile_definitions(mpc_harness PUBLIC
+  MPC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" MPC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/harness/main.cpp)
-  add_executable(mpcbench harness/main.cpp)
-  target_link_libraries(mpcbench PRIVATE mpc_harness CLI11::CLI11)
-endif()
+add_executable(mpcbench harness/main.cpp)
+target_link_libraries(mpcbench PRIVATE mpc_harness CLI11::CLI11)
 
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS harness/bench/*.cpp)
 add_executable(microbench ${BENCH_SOURCES})
@@ -63,10 +61,8 @@ target_link_libraries(unit_tests PRIVATE mpc_harness GTest::gtest GTest::gtest_m
 include(GoogleTest)
 gtest_discover_tests(unit_tests WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
   DISCOVERY_TIMEOUT 60)
-if(TARGET mpcbench)
-  target_compile_definitions(unit_tests PRIVATE MPCBENCH_EXE="$<TARGET_FILE:mpcbench>")
-  add_dependencies(unit_tests mpcbench)
-endif()
+target_compile_definitions(unit_tests PRIVATE MPCBENCH_EXE="$<TARGET_FILE:mpcbench>")
+add_dependencies(unit_tests mpcbench)
 
 # The regression gate must be able to fail: one AGD iteration with a tiny step
 # has to trip it, naming the metric.

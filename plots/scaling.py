@@ -109,7 +109,7 @@ def main():
         a.set_xticks(all_ns)
         a.set_xticklabels([str(n) for n in all_ns])
         a.xaxis.set_minor_formatter(NullFormatter())
-        a.set_xlabel("horizon N (nodes, dt = 0.04 s)")
+        a.set_xlabel("horizon N (nodes, dt = 0.2 s / N)")
         a.grid(True, which="both", alpha=0.3)
     ax.yaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
     ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))

@@ -12,16 +12,15 @@ namespace {
 }
 }  // namespace
 
-std::shared_ptr<const ArmModel> ArmModel::load(const std::string& path,
-                                               const std::string& ee_site) {
+std::shared_ptr<const ArmModel> ArmModel::load(const std::string& path) {
   if (!std::ifstream(path).good()) fail(path, "cannot be read");
   std::array<char, 1000> error{};
   MjModelPtr model(mj_loadXML(path.c_str(), nullptr, error.data(), error.size()));
   if (!model) fail(path, std::string("does not load: ") + error.data());
   const mjModel* m = model.get();
   if (m->nq != m->nv) fail(path, "nq != nv: only hinge and slide joints are supported");
-  const int site = mj_name2id(m, mjOBJ_SITE, ee_site.c_str());
-  if (site < 0) fail(path, "no site named '" + ee_site + "'");
+  const int site = mj_name2id(m, mjOBJ_SITE, "ee");
+  if (site < 0) fail(path, "no site named 'ee'");
   if (m->nu != m->nv) fail(path, "needs one motor per dof (nu = " + std::to_string(m->nu) +
                                      ", nv = " + std::to_string(m->nv) + ")");
   for (int a = 0; a < m->nu; ++a) {

@@ -20,13 +20,12 @@ using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
 using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 
 // A torque-controlled arm: nq == nv, one motor with gear 1 per dof in dof
-// order, and a named end-effector site. Immutable after load.
+// order, and the end-effector site "ee". Immutable after load.
 class ArmModel {
  public:
   // Throws std::runtime_error naming the file on a missing/malformed model,
   // and naming the element on a model that is not a torque-controlled arm.
-  static std::shared_ptr<const ArmModel> load(const std::string& path,
-                                              const std::string& ee_site = "ee");
+  static std::shared_ptr<const ArmModel> load(const std::string& path);
 
   const mjModel* mj() const { return model_.get(); }
   const std::string& path() const { return path_; }

@@ -2,6 +2,11 @@
 
 namespace mpc {
 
+namespace {
+// The perturbation: about sqrt(machine epsilon) for states and torques of order 1.
+constexpr double kEps = 1e-6;
+}  // namespace
+
 struct MujocoFdDynamics::Data : DynamicsData {
   Data(const mjModel* m, int nv)
       : DynamicsData(nv), mj(mj_makeData(m)), x(2 * nv), u(nv), x_plus(2 * nv),
@@ -11,12 +16,10 @@ struct MujocoFdDynamics::Data : DynamicsData {
   Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jac_row_major;  // mj_jacSite's layout
 };
 
-MujocoFdDynamics::MujocoFdDynamics(std::shared_ptr<const ArmModel> model, bool centered,
-                                   double eps)
+MujocoFdDynamics::MujocoFdDynamics(std::shared_ptr<const ArmModel> model, bool centered)
     : DynamicsProvider(std::move(model)),
       free_space_(mj_copyModel(nullptr, model_->mj())),
-      centered_(centered),
-      eps_(eps) {
+      centered_(centered) {
   free_space_->opt.disableflags |= mjDSBL_CONSTRAINT;
 }
 
@@ -62,16 +65,16 @@ void MujocoFdDynamics::calcDiff(DynamicsData& data, const VecRef& x, const VecRe
   const int n = nv();
   kinematics(d, x.head(n), true);
   calc(d, x, u, dt);
-  const double scale = centered_ ? 0.5 / eps_ : 1.0 / eps_;
+  const double scale = centered_ ? 0.5 / kEps : 1.0 / kEps;
   d.x = x;
   d.u = u;
   for (int i = 0; i < 3 * n; ++i) {
     double& p = i < 2 * n ? d.x[i] : d.u[i - 2 * n];
     const double nominal = p;
-    p = nominal + eps_;
+    p = nominal + kEps;
     step(d, d.x, d.u, dt, d.x_plus);
     if (centered_) {
-      p = nominal - eps_;
+      p = nominal - kEps;
       step(d, d.x, d.u, dt, d.x_minus);
     } else {
       d.x_minus = d.x_next;
@@ -83,10 +86,10 @@ void MujocoFdDynamics::calcDiff(DynamicsData& data, const VecRef& x, const VecRe
   for (int i = 0; i < n; ++i) {
     double& p = d.x[i];
     const double nominal = p;
-    p = nominal + eps_;
+    p = nominal + kEps;
     gravity(d, d.x.head(n), d.g_plus);
     if (centered_) {
-      p = nominal - eps_;
+      p = nominal - kEps;
       gravity(d, d.x.head(n), d.g_minus);
     } else {
       d.g_minus = d.gravity;

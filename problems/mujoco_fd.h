@@ -13,8 +13,7 @@ class MujocoFdDynamics : public DynamicsProvider {
  public:
   // centered: central differences (accurate, 2x the cost); otherwise forward
   // differences, as mjd_transitionFD does by default.
-  explicit MujocoFdDynamics(std::shared_ptr<const ArmModel> model, bool centered = false,
-                            double eps = 1e-6);
+  explicit MujocoFdDynamics(std::shared_ptr<const ArmModel> model, bool centered = false);
 
   std::string name() const override { return "mujoco-fd"; }
   std::unique_ptr<DynamicsData> createData() const override;
@@ -29,7 +28,6 @@ class MujocoFdDynamics : public DynamicsProvider {
 
   MjModelPtr free_space_;  // the arm's model with constraints disabled
   bool centered_;
-  double eps_;
 };
 
 }  // namespace mpc

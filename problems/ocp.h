@@ -58,7 +58,6 @@ class Ocp {
   int nx() const { return 2 * nv_; }
   int nu() const { return nv_; }
   double dt() const { return settings_.dt_s; }
-  const OcpSettings& settings() const { return settings_; }
   const DynamicsProvider& dynamics() const { return *dynamics_; }
 
   // Throws std::invalid_argument on a wrong size or a non-finite entry.

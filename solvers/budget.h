@@ -42,7 +42,6 @@ class BudgetTracker {
   void failed() { stop(SolveStatus::Failed); }
   // Ends the solve: elapsed time, final cost and gradient norm.
   void finish(double cost, double grad_norm);
-  double elapsedUs() const { return clock_.us(); }
 
  private:
   void stop(SolveStatus s) {

@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 
 #include "harness/closed_loop.h"
@@ -30,11 +29,6 @@ nlohmann::json withoutTiming(nlohmann::json m) {
   m["warmup"].erase("elapsed_us");
   m["budget"].erase("calibration");
   return m;
-}
-
-bool hasSolver(const std::string& name) {
-  const auto names = solverNames();
-  return std::find(names.begin(), names.end(), name) != names.end();
 }
 
 TEST(Config, CircleJsonSpellsOutTheDefaults) {
@@ -169,7 +163,6 @@ TEST(ClosedLoop, AgdWithEightIterationsTracksTheCircle) {
 }
 
 TEST(ClosedLoop, DdpWithTwoIterationsTracksTheCircle) {
-  if (!hasSolver("ddp")) GTEST_SKIP() << "ddp is not registered yet";
   const RunResult run =
       runClosedLoop(shortCircle(3.5, {"solver.name=ddp", "solver.budget.iterations=2"}));
   ASSERT_EQ(run.metrics["status"], "ok");
@@ -214,7 +207,6 @@ TEST(ClosedLoop, OneMicrosecondWallClockBudgetMissesEveryCycle) {
 }
 
 TEST(ClosedLoop, FeedbackActsOnLateSolutionsOnly) {
-  if (!hasSolver("ddp")) GTEST_SKIP() << "ddp is not registered yet";
   // The circle from t = 0, so that the arm moves and x - x0 can be non-zero.
   const std::vector<std::string> ddp = {"task.start_s=0", "task.score_from_s=0", "solver.name=ddp",
                                         "solver.budget.iterations=2"};
