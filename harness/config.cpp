@@ -94,7 +94,7 @@ void parseModel(Params& p, const std::string& base_dir, Config& c) {
   } catch (const std::exception& e) {
     fail(p.keyPath("model"), e.what());
   }
-  c.provider = oneOf(p, "provider", "analytic", kDynamicsProviderNames, "dynamics provider");
+  c.provider = oneOf(p, "provider", c.provider, kDynamicsProviderNames, "dynamics provider");
   try {
     c.dynamics = makeDynamicsProvider(c.provider, c.arm);
   } catch (const std::exception& e) {
@@ -105,21 +105,19 @@ void parseModel(Params& p, const std::string& base_dir, Config& c) {
 void parseOcp(Params& p, Config& c) {
   Params o = p.object("ocp");
   OcpSettings& s = c.ocp;
-  s.horizon = o.integer("horizon", 5, 1, 1000);
-  s.dt_s = positive(o, "dt_s", 0.04, 1.0);
+  s.horizon = o.integer("horizon", s.horizon, 1, 1000);
+  s.dt_s = positive(o, "dt_s", s.dt_s, 1.0);
   Params w = o.object("weights");
   CostWeights& cw = s.weights;
-  cw.ee_tracking = w.number("ee_tracking", 30.0, 0, kInf);
-  cw.state_reg = w.number("state_reg", 0.01, 0, kInf);
-  cw.torque_reg = w.number("torque_reg", 1e-4, 0, kInf);
-  cw.ee_tracking_terminal = w.number("ee_tracking_terminal", 30.0, 0, kInf);
-  cw.state_reg_terminal = w.number("state_reg_terminal", 0.01, 0, kInf);
+  cw.ee_tracking = w.number("ee_tracking", cw.ee_tracking, 0, kInf);
+  cw.state_reg = w.number("state_reg", cw.state_reg, 0, kInf);
+  cw.torque_reg = w.number("torque_reg", cw.torque_reg, 0, kInf);
+  cw.ee_tracking_terminal = w.number("ee_tracking_terminal", cw.ee_tracking_terminal, 0, kInf);
+  cw.state_reg_terminal = w.number("state_reg_terminal", cw.state_reg_terminal, 0, kInf);
   const int nv = c.arm->nv();
-  Vec paper_state_w(14);
-  paper_state_w << 20, 20, 20, 10, 10, 10, 10, 2, 2, 2, 2, 2, 2, 2;
   if (nv != 7 && !w.has("state_w"))
     fail(w.keyPath("state_w"), "has no default for a model with nv != 7");
-  cw.state_w = vector(w, "state_w", paper_state_w, 2 * nv);
+  cw.state_w = vector(w, "state_w", nv == 7 ? paperStateWeights() : Vec(), 2 * nv);
   cw.torque_w = vector(w, "torque_w", Vec::Ones(nv), nv);
   for (int i = 0; i < 2 * nv; ++i)
     if (!(cw.state_w[i] >= 0))
@@ -152,10 +150,10 @@ void parseInitialQ(Params& p, Config& c) {
 void parseTask(Params& p, Config& c) {
   Params t = p.object("task");
   TaskConfig& task = c.task;
-  task.center_m = vector(t, "center_m", TaskConfig{}.center_m, 3);
-  task.radius_m = t.number("radius_m", 0.15, 0, 10);
-  task.omega_rad_s = t.number("omega_rad_s", 2.0, -1000, 1000);
-  task.start_s = t.number("start_s", 2.0, 0, kInf);
+  task.center_m = vector(t, "center_m", task.center_m, 3);
+  task.radius_m = t.number("radius_m", task.radius_m, 0, 10);
+  task.omega_rad_s = t.number("omega_rad_s", task.omega_rad_s, -1000, 1000);
+  task.start_s = t.number("start_s", task.start_s, 0, kInf);
   task.score_from_s = t.number("score_from_s", task.start_s, 0, kInf);
   task.score_to_s = t.number("score_to_s", c.duration_s, 0, kInf);
   if (!(task.score_from_s < c.duration_s))
@@ -170,7 +168,7 @@ void parseTask(Params& p, Config& c) {
 void parseDisturbance(Params& p, Config& c) {
   Params d = p.object("disturbance");
   DisturbanceConfig& dist = c.disturbance;
-  dist.body = d.string("body", "link7");
+  dist.body = d.string("body", dist.body);
   if (mj_name2id(c.arm->mj(), mjOBJ_BODY, dist.body.c_str()) < 1)
     fail(d.keyPath("body"), "no body named '" + dist.body + "' in " + c.model);
   const nlohmann::json& pushes = d.raw("pushes");
@@ -183,9 +181,9 @@ void parseDisturbance(Params& p, Config& c) {
     for (size_t i = 0; i < pushes.size(); ++i) {
       Params e(pushes[i], d.keyPath("pushes") + "[" + std::to_string(i) + "]");
       Push push;
-      push.start_s = e.number("start_s", 0, 0, kInf);
-      push.duration_s = positive(e, "duration_s", 1.0, kInf);
-      push.force_n = vector(e, "force_n", Eigen::Vector3d::Zero(), 3);
+      push.start_s = e.number("start_s", push.start_s, 0, kInf);
+      push.duration_s = positive(e, "duration_s", push.duration_s, kInf);
+      push.force_n = vector(e, "force_n", push.force_n, 3);
       e.finish();
       dist.pushes.push_back(push);
     }
@@ -206,7 +204,7 @@ void parseDisturbance(Params& p, Config& c) {
 void parseSolver(Params& p, Config& c) {
   Params s = p.object("solver");
   SolverConfig& sc = c.solver;
-  sc.name = s.string("name", "agd");
+  sc.name = s.string("name", sc.name);
   const auto names = solverNames();
   if (std::find(names.begin(), names.end(), sc.name) == names.end()) {
     std::string valid;
@@ -222,18 +220,18 @@ void parseSolver(Params& p, Config& c) {
 
   Params b = s.object("budget");
   BudgetConfig& budget = sc.budget;
-  const std::string mode = oneOf(b, "mode", "iterations", kBudgetModes, "budget mode");
+  const std::string mode = oneOf(b, "mode", toString(budget.mode), kBudgetModes, "budget mode");
   budget.mode = mode == "iterations"   ? BudgetMode::Iterations
                 : mode == "wall_clock" ? BudgetMode::WallClock
                                        : BudgetMode::EqualCompute;
-  budget.iterations = b.integer("iterations", 8, 1, 1000000);
-  budget.wall_us = positive(b, "wall_us", 1000, 1e7);
-  budget.tolerance = b.number("tolerance", 0, 0, kInf);
+  budget.iterations = b.integer("iterations", budget.iterations, 1, 1000000);
+  budget.wall_us = positive(b, "wall_us", budget.wall_us, 1e7);
+  budget.tolerance = b.number("tolerance", budget.tolerance, 0, kInf);
   b.finish();
 
-  sc.feedback = s.boolean("feedback", false);
-  sc.warmup_iterations = s.integer("warmup_iterations", 10000, 0, 10000000);
-  sc.warmup_tolerance = s.number("warmup_tolerance", 1e-8, 0, kInf);
+  sc.feedback = s.boolean("feedback", sc.feedback);
+  sc.warmup_iterations = s.integer("warmup_iterations", sc.warmup_iterations, 0, 10000000);
+  sc.warmup_tolerance = s.number("warmup_tolerance", sc.warmup_tolerance, 0, kInf);
   s.finish();
 }
 
@@ -245,8 +243,8 @@ Config parseConfig(const nlohmann::json& doc, const std::string& base_dir) {
   try {
     Params p(doc, "");
     Config c;
-    c.scenario = oneOf(p, "scenario", "circle", kScenarioNames, "scenario");
-    c.duration_s = positive(p, "duration_s", 17.0, 3600);
+    c.scenario = oneOf(p, "scenario", c.scenario, kScenarioNames, "scenario");
+    c.duration_s = positive(p, "duration_s", c.duration_s, 3600);
     parseModel(p, base_dir, c);
     parseOcp(p, c);
     parseInitialQ(p, c);

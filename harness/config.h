@@ -36,7 +36,7 @@ struct TaskConfig {
 
 struct Push {
   double start_s = 0;
-  double duration_s = 0;
+  double duration_s = 1.0;
   Eigen::Vector3d force_n = Eigen::Vector3d::Zero();
 };
 

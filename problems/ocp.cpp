@@ -11,6 +11,12 @@ Vec paperInitialConfiguration() {
   return q0;
 }
 
+Vec paperStateWeights() {
+  Vec s(14);
+  s << 20, 20, 20, 10, 10, 10, 10, 2, 2, 2, 2, 2, 2, 2;
+  return s;
+}
+
 NodeData::NodeData(std::unique_ptr<DynamicsData> dynamics, int nx, int nu)
     : dyn(std::move(dynamics)),
       lx(Vec::Zero(nx)),
@@ -43,8 +49,7 @@ Ocp::Ocp(std::shared_ptr<const DynamicsProvider> dynamics, OcpSettings settings)
   CostWeights& w = settings_.weights;
   if (w.state_w.size() == 0) {
     require(n == 7, "ocp.weights.state_w has no default for a model with nv != 7");
-    w.state_w.resize(14);
-    w.state_w << 20, 20, 20, 10, 10, 10, 10, 2, 2, 2, 2, 2, 2, 2;
+    w.state_w = paperStateWeights();
   }
   if (w.torque_w.size() == 0) w.torque_w = Vec::Ones(n);
   if (settings_.x_ref.size() == 0) {

@@ -33,6 +33,8 @@ struct OcpSettings {
 
 // The paper's q0 (rad), the configuration the arm starts in and regularises to.
 Vec paperInitialConfiguration();
+// The paper's state-regularisation weights s for the 7-dof arm (q, then v).
+Vec paperStateWeights();
 
 struct CostTerms {
   double ee_tracking = 0, state_reg = 0, torque_reg = 0;
