@@ -17,21 +17,6 @@ namespace mpc {
 
 namespace {
 
-// MuJoCo's default warning handler prints and appends to MUJOCO_LOG.TXT in
-// the working directory; the run reads the warning counters instead.
-class QuietMujocoWarnings {
- public:
-  QuietMujocoWarnings() : previous_(mju_user_warning) {
-    mju_user_warning = [](const char*) {};
-  }
-  ~QuietMujocoWarnings() { mju_user_warning = previous_; }
-  QuietMujocoWarnings(const QuietMujocoWarnings&) = delete;
-  QuietMujocoWarnings& operator=(const QuietMujocoWarnings&) = delete;
-
- private:
-  void (*previous_)(const char*);
-};
-
 // MuJoCo resets the data when qpos, qvel or qacc go bad, so a diverged plant
 // shows in the warning counters rather than in a non-finite state.
 bool plantDiverged(const mjData* d, int nv) {
@@ -87,8 +72,7 @@ struct Simulation {
   bool feedback_used = false;
 };
 
-Simulation simulate(const Config& c, bool show_progress, const std::string& label) {
-  QuietMujocoWarnings quiet;
+Simulation simulateUnchecked(const Config& c, bool show_progress, const std::string& label) {
   const ArmModel& arm = *c.arm;
   const mjModel* m = arm.mj();
   const int nv = arm.nv();
@@ -135,9 +119,13 @@ Simulation simulate(const Config& c, bool show_progress, const std::string& labe
   if (b.mode == BudgetMode::EqualCompute) {
     deadline_us = b.wall_us;
     if (!sim.diverged) {
-      const Calibration calibration = calibrateIterations(c.solver, ocp, traj, b.wall_us);
-      budget.iterations = calibration.iterations;
-      sim.budget["calibration"] = toJson(calibration);
+      try {
+        const Calibration calibration = calibrateIterations(c.solver, ocp, traj, b.wall_us);
+        budget.iterations = calibration.iterations;
+        sim.budget["calibration"] = toJson(calibration);
+      } catch (const CalibrationDiverged& e) {
+        diverge(0, e.what());
+      }
     }
   }
   if (b.mode != BudgetMode::Iterations) sim.budget["wall_us"] = b.wall_us;
@@ -228,6 +216,17 @@ Simulation simulate(const Config& c, bool show_progress, const std::string& labe
     if (status_counts[s] > 0)
       sim.status_counts[toString(static_cast<SolveStatus>(s))] = status_counts[s];
   return sim;
+}
+
+// A MuJoCo error (say its stack overflows in a pile of contacts) is the
+// model's, not the solver's: a failed run naming the model file.
+Simulation simulate(const Config& c, bool show_progress, const std::string& label) {
+  try {
+    return simulateUnchecked(c, show_progress, label);
+  } catch (const MujocoError& e) {
+    throw std::runtime_error("model file " + c.model + ": MuJoCo error during the run: " +
+                             e.what());
+  }
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #include "problems/model.h"
 
 #include <array>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
@@ -10,14 +12,45 @@ namespace {
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
   throw std::runtime_error("model file " + path + ": " + what);
 }
+
+// The first warning while a model loads; warnings at other times are dropped.
+thread_local std::string* load_warning = nullptr;
+
+void routeMujocoMessages() {
+  static const bool routed = [] {
+    mju_user_error = [](const char* message) { throw MujocoError(message); };
+    mju_user_warning = [](const char* message) {
+      if (load_warning && load_warning->empty()) *load_warning = message;
+    };
+    return true;
+  }();
+  (void)routed;
+}
 }  // namespace
 
 std::shared_ptr<const ArmModel> ArmModel::load(const std::string& path) {
+  routeMujocoMessages();
   if (!std::ifstream(path).good()) fail(path, "cannot be read");
   std::array<char, 1000> error{};
-  MjModelPtr model(mj_loadXML(path.c_str(), nullptr, error.data(), error.size()));
+  std::string warning;
+  load_warning = &warning;
+  MjModelPtr model;
+  try {
+    model.reset(mj_loadXML(path.c_str(), nullptr, error.data(), error.size()));
+  } catch (const MujocoError& e) {
+    load_warning = nullptr;
+    fail(path, std::string("does not load: ") + e.what());
+  }
+  load_warning = nullptr;
   if (!model) fail(path, std::string("does not load: ") + error.data());
+  if (!warning.empty()) fail(path, "MuJoCo warns while loading it: " + warning);
   const mjModel* m = model.get();
+  if (!(m->opt.timestep > 0 && std::isfinite(m->opt.timestep))) {
+    std::array<char, 32> got{};
+    std::snprintf(got.data(), got.size(), "%g", m->opt.timestep);
+    fail(path, std::string("option timestep must be a positive number (got ") + got.data() + ")");
+  }
+  if (m->nv == 0) fail(path, "has no joints");
   if (m->nq != m->nv) fail(path, "nq != nv: only hinge and slide joints are supported");
   const int site = mj_name2id(m, mjOBJ_SITE, "ee");
   if (site < 0) fail(path, "no site named 'ee'");

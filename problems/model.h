@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 namespace mpc {
@@ -19,12 +20,24 @@ struct MjDataDeleter {
 using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
 using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 
-// A torque-controlled arm: nq == nv, one motor with gear 1 per dof in dof
-// order, and the end-effector site "ee". Immutable after load.
+// A MuJoCo error (mju_error: a stack overflow, a bad model at run time). By
+// default MuJoCo prints it, waits for Enter and exits the process.
+class MujocoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A torque-controlled arm: nq == nv >= 1, one motor with gear 1 per dof in
+// dof order, the end-effector site "ee" and a positive timestep. Immutable
+// after load.
 class ArmModel {
  public:
-  // Throws std::runtime_error naming the file on a missing/malformed model,
-  // and naming the element on a model that is not a torque-controlled arm.
+  // Throws std::runtime_error naming the file on a missing/malformed model
+  // (a MuJoCo warning while loading included), and naming the element on a
+  // model that is not a torque-controlled arm. The first load also turns
+  // MuJoCo's errors into MujocoError and silences its warnings (which print
+  // and append to MUJOCO_LOG.TXT in the working directory) process-wide:
+  // callers read the warning counters in mjData instead.
   static std::shared_ptr<const ArmModel> load(const std::string& path);
 
   const mjModel* mj() const { return model_.get(); }

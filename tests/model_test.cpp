@@ -53,6 +53,35 @@ TEST(Model, MalformedFileIsAnErrorNamingIt) {
   }
 }
 
+// The message ArmModel::load gives for a model file with this text.
+std::string rejectionOf(const std::string& name, const std::string& xml) {
+  const std::string path = testing::TempDir() + "/" + name + ".xml";
+  std::ofstream(path) << xml;
+  try {
+    ArmModel::load(path);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(Model, NoJointsABadTimestepAndLoadWarningsAreRejectedNamingTheFile) {
+  const std::string arm = R"(<worldbody><body><joint name="j" type="hinge"/><geom size="0.1"/>
+    <site name="ee"/></body></worldbody><actuator><motor joint="j" ctrllimited="true" ctrlrange="-1 1"/></actuator>)";
+  EXPECT_EQ(rejectionOf("nojoints", "<mujoco><worldbody><site name=\"ee\"/></worldbody></mujoco>"),
+            "model file " + testing::TempDir() + "/nojoints.xml: has no joints");
+  for (const char* timestep : {"0", "-0.001", "inf"}) {
+    const std::string message = rejectionOf("timestep", std::string("<mujoco><option timestep=\"") +
+                                                            timestep + "\"/>" + arm + "</mujoco>");
+    EXPECT_NE(message.find("option timestep must be a positive number"), std::string::npos)
+        << message;
+  }
+  const std::string message =
+      rejectionOf("nan", "<mujoco><option timestep=\"nan\"/>" + arm + "</mujoco>");
+  EXPECT_NE(message.find("MuJoCo warns while loading it: XML contains a 'NaN'"), std::string::npos)
+      << message;
+}
+
 TEST(Model, ArmWithoutMotorsIsRejected) {
   const std::string path = testing::TempDir() + "/nomotor.xml";
   std::ofstream(path) << R"(<mujoco><worldbody><body><joint type="hinge"/>
