@@ -11,26 +11,22 @@
 
 namespace mpc {
 
-namespace {
-// The metrics file and its CSV must not share a name.
-void checkOutPath(const std::string& out) {
-  if (std::filesystem::path(out).extension() == ".csv")
-    throw InputError("--out " + out + ": must not end in .csv (the time series takes that name)");
-}
-}  // namespace
-
 RunOutput runCommand(const std::string& config_path, const std::vector<std::string>& overrides,
                      const std::string& out, bool progress) {
-  if (!out.empty()) checkOutPath(out);
-  const Config config = loadConfig(config_path, overrides);
-  RunResult run = runClosedLoop(config, RunOptions{progress});
   RunOutput result;
   result.metrics_path = out.empty() ? defaultOutputPath(config_path) : out;
   result.time_series_path = timeSeriesPath(result.metrics_path);
+  // The metrics file and its CSV must not share a name.
+  if (std::filesystem::path(result.metrics_path).extension() == ".csv")
+    throw InputError("--out " + out + ": must not end in .csv (the time series takes that name)");
+  checkOutputPath(result.metrics_path, "--out");
+  checkOutputPath(result.time_series_path, "--out's time series");
+  const Config config = loadConfig(config_path, overrides);
+  RunResult run = runClosedLoop(config, RunOptions{progress});
   run.metrics["time_series"] = std::filesystem::path(result.time_series_path).filename().string();
   // The CSV first: a metrics file that exists always has its time series.
-  writeFileAtomically(result.time_series_path, timeSeriesCsv(run.cycles));
-  writeFileAtomically(result.metrics_path, run.metrics.dump(2) + "\n");
+  writeFilesAtomically({{result.time_series_path, timeSeriesCsv(run.cycles)},
+                        {result.metrics_path, run.metrics.dump(2) + "\n"}});
   result.metrics = std::move(run.metrics);
   return result;
 }
@@ -54,10 +50,11 @@ std::string runSummary(const RunOutput& run) {
 
 std::string solveCommand(const std::string& config_path, const std::vector<std::string>& solvers,
                          const std::vector<std::string>& overrides, const std::string& out) {
+  const std::string path = out.empty() ? defaultOutputPath(config_path, "-solve") : out;
+  checkOutputPath(path, "--out");
   const Config config = loadConfig(config_path, overrides);
   const nlohmann::json result = compareSolvers(config, solvers.empty() ? solverNames() : solvers);
-  const std::string path = out.empty() ? defaultOutputPath(config_path, "-solve") : out;
-  writeFileAtomically(path, result.dump(2) + "\n");
+  writeFilesAtomically({{path, result.dump(2) + "\n"}});
   return path;
 }
 

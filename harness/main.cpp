@@ -41,13 +41,22 @@ int main(int argc, char** argv) {
   solve->add_option("--solvers", solvers, "comma-separated solver names (default: all)")
       ->delimiter(',');
   solve->add_option("--out", out, "output file (default results/latest/<config stem>-solve.json)");
-  app.add_subcommand("list", "list solvers, scenarios and dynamics providers");
+  CLI::App* list = app.add_subcommand("list", "list solvers, scenarios and dynamics providers");
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    // CLI11 says "A subcommand is required" for `mpcbench foo` too.
+    const std::string first = argc > 1 ? argv[1] : "";
+    bool known = false;
+    for (const CLI::App* sub : {run, solve, list}) known |= first == sub->get_name();
+    if (!first.empty() && first[0] != '-' && !known)
+      return error("unknown command '" + first + "' (valid: run, solve, list)", 2);
+    return error(std::string(e.what()) + " (see mpcbench --help)", 2);
   }
+  if (out.empty() && (run->count("--out") > 0 || solve->count("--out") > 0))
+    return error("--out: must name a file (got an empty path)", 2);
   try {
     if (*run) {
       const mpc::RunOutput result = mpc::runCommand(config, overrides, out, true);

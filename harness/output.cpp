@@ -1,33 +1,59 @@
 #include "harness/output.h"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
+#include "harness/config.h"
+
 namespace mpc {
 
-void writeFileAtomically(const std::string& path, const std::string& content) {
+void writeFilesAtomically(const std::vector<OutputFile>& files) {
   namespace fs = std::filesystem;
-  const fs::path target(path);
   std::error_code ec;
-  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-  if (ec) throw std::runtime_error(path + ": cannot create its directory: " + ec.message());
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << content;
+  auto removeAll = [&](size_t renamed) {
+    for (size_t i = 0; i < files.size(); ++i) {
+      fs::remove(files[i].path + ".tmp", ec);
+      if (i < renamed) fs::remove(files[i].path, ec);
+    }
+  };
+  for (const OutputFile& f : files) {
+    const fs::path target(f.path);
+    if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+    if (ec) {
+      removeAll(0);
+      throw std::runtime_error(f.path + ": cannot create its directory: " + ec.message());
+    }
+    std::ofstream out(f.path + ".tmp", std::ios::binary | std::ios::trunc);
+    out << f.content;
     out.close();
     if (!out) {
-      fs::remove(tmp, ec);
-      throw std::runtime_error(path + ": cannot be written");
+      const std::string why = std::strerror(errno);
+      removeAll(0);
+      throw std::runtime_error(f.path + ": cannot be written: " + why);
     }
   }
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(path + ": cannot be written (rename failed)");
+  for (size_t i = 0; i < files.size(); ++i) {
+    fs::rename(files[i].path + ".tmp", files[i].path, ec);
+    if (ec) {
+      const std::string why = ec.message();
+      removeAll(i);
+      throw std::runtime_error(files[i].path + ": cannot be written: " + why);
+    }
   }
+}
+
+void checkOutputPath(const std::string& path, const std::string& what) {
+  namespace fs = std::filesystem;
+  if (path.empty() || fs::path(path).filename().empty())
+    throw InputError(what + " '" + path + "': must name a file");
+  std::error_code ec;
+  const fs::file_status s = fs::symlink_status(path, ec);
+  if (fs::exists(s) && !fs::is_regular_file(s))
+    throw InputError(what + " " + path + ": exists and is not a regular file");
 }
 
 std::string timeSeriesCsv(const std::vector<CycleRecord>& cycles) {

@@ -8,10 +8,20 @@
 
 namespace mpc {
 
-// Writes content to path + ".tmp", then renames it over path, so no reader
-// (or crashed run) ever leaves half a file. Creates missing parent
-// directories. Throws std::runtime_error naming the file.
-void writeFileAtomically(const std::string& path, const std::string& content);
+struct OutputFile {
+  std::string path, content;
+};
+
+// Writes each file's content to path + ".tmp", then renames them over their
+// paths in order, so no reader (or crashed run) ever sees half a file. Creates
+// missing parent directories. On a failure no file of the set is left, new
+// or old, nor any .tmp; throws std::runtime_error naming the file and why.
+void writeFilesAtomically(const std::vector<OutputFile>& files);
+
+// Throws InputError unless path is absent or a regular file: renaming over a
+// directory fails late, and over a link or a device (--out /dev/null as
+// root) replaces it.
+void checkOutputPath(const std::string& path, const std::string& what);
 
 // The time series of a run, one row per cycle, columns as configs/README.md lists them.
 std::string timeSeriesCsv(const std::vector<CycleRecord>& cycles);
