@@ -37,7 +37,8 @@ std::string cpuModel() {
 nlohmann::json buildInfo() {
   const std::string git = "git -C " + std::string(MPC_SOURCE_DIR) + " ";
   return {{"git_commit", firstLineOf(git + "rev-parse HEAD 2>/dev/null")},
-          {"git_dirty", !firstLineOf(git + "status --porcelain --untracked-files=no 2>/dev/null").empty()},
+          {"git_dirty",
+           !firstLineOf(git + "status --porcelain --untracked-files=no 2>/dev/null").empty()},
           {"compiler", kCompiler},
           {"build_type", MPC_BUILD_TYPE},
           {"cpu_model", cpuModel()},

@@ -162,6 +162,14 @@ void parseTask(Params& p, Config& c) {
   if (!(task.score_to_s > task.score_from_s))
     fail(t.keyPath("score_to_s"), "must be > task.score_from_s = " + show(task.score_from_s) +
                                       " (got " + show(task.score_to_s) + ")");
+  // One control cycle per plant step: a window shorter than one scores nothing.
+  const double cycle_s = c.arm->mj()->opt.timestep;
+  if (c.duration_s < cycle_s)
+    fail("duration_s", "shorter than one control cycle, the model's timestep " + show(cycle_s) +
+                           " s (got " + show(c.duration_s) + ")");
+  if (std::min(task.score_to_s, c.duration_s) - task.score_from_s < cycle_s)
+    fail(t.keyPath("score_to_s"), "the scored window from " + show(task.score_from_s) +
+                                      " s holds no control cycle of " + show(cycle_s) + " s");
   t.finish();
 }
 
@@ -169,8 +177,10 @@ void parseDisturbance(Params& p, Config& c) {
   Params d = p.object("disturbance");
   DisturbanceConfig& dist = c.disturbance;
   dist.body = d.string("body", dist.body);
-  if (mj_name2id(c.arm->mj(), mjOBJ_BODY, dist.body.c_str()) < 1)
-    fail(d.keyPath("body"), "no body named '" + dist.body + "' in " + c.model);
+  const int body = mj_name2id(c.arm->mj(), mjOBJ_BODY, dist.body.c_str());
+  if (body < 0) fail(d.keyPath("body"), "no body named '" + dist.body + "' in " + c.model);
+  if (body == 0)
+    fail(d.keyPath("body"), "'" + dist.body + "' is the world body: it cannot be pushed");
   const nlohmann::json& pushes = d.raw("pushes");
   if (pushes.is_null()) {
     dist.pushes = c.scenario == "disturbance" ? defaultPushes() : std::vector<Push>{};
@@ -341,7 +351,7 @@ Config loadConfig(const std::string& path, const std::vector<std::string>& overr
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     // Drop nlohmann's "[json.exception.parse_error.101] " tag: the position is what helps.
     std::string what = e.what();
     what = what.substr(what.find(']') + 2);

@@ -15,7 +15,7 @@ void DdpSolver::setParameters(const nlohmann::json& params) {
   Settings s;
   // reg grows multiplicatively, so it needs a positive floor to grow from.
   s.reg_min = p.number("reg_min", s.reg_min, 1e-20, 1e20);
-  s.reg_max = p.number("reg_max", s.reg_max, s.reg_min, 1e20);
+  s.reg_max = p.number("reg_max", std::max(s.reg_max, s.reg_min), s.reg_min, 1e20);
   s.reg_init =
       p.number("reg_init", std::clamp(s.reg_init, s.reg_min, s.reg_max), s.reg_min, s.reg_max);
   s.reg_factor = p.number("reg_factor", s.reg_factor, 1.1, 1e6);

@@ -15,9 +15,9 @@ std::string show(double v) {
 }  // namespace
 
 Params::Params(const nlohmann::json& j, std::string path) : j_(j), path_(std::move(path)) {
-  if (j_.is_null()) j_ = nlohmann::json::object();
   if (!j_.is_object())
-    throw std::invalid_argument((path_.empty() ? "the document" : path_) + ": must be an object");
+    throw std::invalid_argument((path_.empty() ? "the document" : path_) +
+                                ": must be an object (got " + j_.dump() + ")");
 }
 
 std::string Params::keyPath(const std::string& key) const {
@@ -30,9 +30,10 @@ const nlohmann::json* Params::find(const std::string& key, nlohmann::json::value
   auto it = j_.find(key);
   if (it == j_.end()) return nullptr;
   const bool number_ok = type == nlohmann::json::value_t::number_float && it->is_number();
-  const bool int_ok = type == nlohmann::json::value_t::number_integer &&
-                      (it->is_number_integer() ||
-                       (it->is_number_float() && std::floor(it->get<double>()) == it->get<double>()));
+  const bool int_ok =
+      type == nlohmann::json::value_t::number_integer &&
+      (it->is_number_integer() ||
+       (it->is_number_float() && std::floor(it->get<double>()) == it->get<double>()));
   if (!(number_ok || int_ok || it->type() == type))
     throw std::invalid_argument(keyPath(key) + ": must be " + type_name + " (got " + it->dump() +
                                 ")");
@@ -74,9 +75,13 @@ Params Params::object(const std::string& key) {
 
 const nlohmann::json& Params::raw(const std::string& key) {
   read_.insert(key);
-  static const nlohmann::json null;
+  static const nlohmann::json absent;
   auto it = j_.find(key);
-  return it == j_.end() ? null : *it;
+  if (it == j_.end()) return absent;
+  // Null would read as absent, quietly taking the default for a value given.
+  if (it->is_null())
+    throw std::invalid_argument(keyPath(key) + ": must not be null (leave it out for the default)");
+  return *it;
 }
 
 void Params::finish() const {

@@ -21,6 +21,8 @@ class Params {
   bool has(const std::string& key) const { return j_.contains(key); }
   // The sub-object at key ({} when absent), marked as read.
   Params object(const std::string& key);
+  // The value at key, unchecked, marked as read; null when absent (a null
+  // value is an error).
   const nlohmann::json& raw(const std::string& key);
   std::string keyPath(const std::string& key) const;
   // Throws std::invalid_argument naming the first key that was never read.

@@ -119,7 +119,8 @@ TEST(Ddp, SolutionIsAStationaryLocalMinimumOfTheRolledOutCost) {
         for (int i = 0; i < ocp.nu(); ++i) d[i] = normal(rng);
         norm_squared += d.squaredNorm();
       }
-      for (int k = 0; k < ocp.horizon(); ++k) us[k] += size / std::sqrt(norm_squared) * direction[k];
+      for (int k = 0; k < ocp.horizon(); ++k)
+        us[k] += size / std::sqrt(norm_squared) * direction[k];
       EXPECT_GT(rolledOutCost(ocp, us), cost) << "|dU| = " << size << ", trial " << trial;
     }
   }
@@ -247,8 +248,8 @@ TEST(Ddp, AbsurdProblemsNeverReturnNonFiniteTrajectories) {
   // derivatives that overflow (Diverged), a cost that overflows (Diverged),
   // an unreachable target (line searches that barely progress).
   const Case cases[] = {
-      {"v0 = 1e2 rad/s", 1e2, 0, 0},      {"v0 = 1e4 rad/s", 1e4, 0, 0},
-      {"v0 = 1e6 rad/s", 1e6, 0, 0},      {"target 1e6 m away", 0, 1e6, 0},
+      {"v0 = 1e2 rad/s", 1e2, 0, 0},        {"v0 = 1e4 rad/s", 1e4, 0, 0},
+      {"v0 = 1e6 rad/s", 1e6, 0, 0},        {"target 1e6 m away", 0, 1e6, 0},
       {"target 1e100 m away", 0, 1e100, 0}, {"u = 1e6 Nm", 0, 0, 1e6},
   };
   for (const Case& c : cases) {
@@ -305,7 +306,8 @@ TEST(Ddp, RegularisationCarriesOverUntilReset) {
   const int after_reset_iterations = ddp.solve(ocp, after_reset, toTolerance(1e-8, 100)).iterations;
   DdpSolver fresh;
   Trajectory from_fresh = test::gravityGuess(ocp);
-  EXPECT_EQ(after_reset_iterations, fresh.solve(ocp, from_fresh, toTolerance(1e-8, 100)).iterations);
+  EXPECT_EQ(after_reset_iterations,
+            fresh.solve(ocp, from_fresh, toTolerance(1e-8, 100)).iterations);
   EXPECT_GT(with_large_reg, after_reset_iterations);
 }
 
@@ -364,8 +366,11 @@ TEST(Ddp, RegistryResolvesTheParameters) {
   EXPECT_EQ(p.at("reg_factor"), 10.0);
   EXPECT_EQ(p.at("alpha_min"), 1.0 / 512);
   EXPECT_EQ(p.at("th_grad"), 1e-12);
-  // A floor above the default initial regularisation lifts it.
+  // A floor above the default initial regularisation or ceiling lifts them.
   EXPECT_EQ(makeSolver("ddp", {{"reg_min", 1e-3}})->parameters().at("reg_init"), 1e-3);
+  const nlohmann::json high = makeSolver("ddp", {{"reg_min", 1e12}})->parameters();
+  EXPECT_EQ(high.at("reg_init"), 1e12);
+  EXPECT_EQ(high.at("reg_max"), 1e12);
 }
 
 }  // namespace
