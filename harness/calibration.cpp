@@ -39,10 +39,13 @@ Calibration calibrateIterations(const SolverConfig& config, Ocp& ocp, const Traj
       Stopwatch clock;
       const SolveResult result = solver->solve(ocp, t, Budget{k, 0, 0});
       const double us = clock.us();
-      if (result.iterations != k)
-        throw std::runtime_error("equal_compute calibration: " + config.name + " stopped after " +
+      if (result.iterations != k) {
+        const std::string what = "equal_compute calibration: " + config.name + " stopped after " +
                                  std::to_string(result.iterations) + " of " + std::to_string(k) +
-                                 " iterations (" + toString(result.status) + ")");
+                                 " iterations (" + toString(result.status) + ")";
+        if (result.status == SolveStatus::Diverged) throw CalibrationDiverged(what);
+        throw std::runtime_error(what);
+      }
       (k == c.small_iterations ? small : large).push_back(us);
     }
   c.small_us = median(small);

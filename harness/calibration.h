@@ -6,6 +6,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "harness/config.h"
 #include "solvers/solver.h"
@@ -22,10 +23,18 @@ struct Calibration {
 };
 nlohmann::json toJson(const Calibration& c);
 
+// A solver that diverged while being timed: a result (the run diverged), not
+// a failure of the harness.
+class CalibrationDiverged : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // Times solves of the OCP as it stands (x0, targets) from `warm`, on a fresh
 // solver made from `solver`, so the caller's solver state is untouched.
-// Throws std::runtime_error when the solver stops early or time does not grow
-// with the iteration count (no line can be fitted).
+// Throws CalibrationDiverged when a timed solve diverges, std::runtime_error
+// when one stops early otherwise or time does not grow with the iteration
+// count (no line can be fitted).
 Calibration calibrateIterations(const SolverConfig& solver, Ocp& ocp, const Trajectory& warm,
                                 double wall_us);
 

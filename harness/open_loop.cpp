@@ -48,9 +48,22 @@ nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& s
     nlohmann::json budget_json = {{"mode", toString(b.mode)}, {"tolerance", b.tolerance}};
     if (b.mode != BudgetMode::Iterations) budget_json["wall_us"] = b.wall_us;
     if (b.mode == BudgetMode::EqualCompute) {
-      const Calibration calibration = calibrateIterations(sc, ocp, guess, b.wall_us);
-      budget.iterations = calibration.iterations;
-      budget_json["calibration"] = toJson(calibration);
+      try {
+        const Calibration calibration = calibrateIterations(sc, ocp, guess, b.wall_us);
+        budget.iterations = calibration.iterations;
+        budget_json["calibration"] = toJson(calibration);
+      } catch (const CalibrationDiverged& e) {
+        out[name] = {{"iterations", nlohmann::json::array()},
+                     {"initial_cost", nullptr},
+                     {"final_cost", nullptr},
+                     {"final_grad_norm", nullptr},
+                     {"status", toString(SolveStatus::Diverged)},
+                     {"divergence", e.what()},
+                     {"elapsed_us", 0},
+                     {"params", sc.params},
+                     {"budget", budget_json}};
+        continue;
+      }
     }
     budget_json["iterations"] = budget.iterations;
 

@@ -60,6 +60,14 @@ class Cli : public ::testing::Test {
     return path;
   }
 
+  // The iiwa model with one piece of its text replaced.
+  static std::string modelWith(const std::string& from, const std::string& to) {
+    std::string xml = slurp(std::string(MPC_SOURCE_DIR) + "/problems/models/iiwa14.xml");
+    const size_t at = xml.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? xml : xml.replace(at, from.size(), to);
+  }
+
   fs::path dir_;
 };
 
@@ -138,7 +146,21 @@ TEST_F(Cli, BadInputExitsTwoNamingFileAndKeyAndWritesNothing) {
       {"malformed", "{\"duration_s\": 3,\n}", "malformed JSON: parse error at line 2"},
       {"missing_model", R"({"model": "no_such_model.xml"})",
        "model: model file " + (dir_ / "no_such_model.xml").string() + ": cannot be read"},
+      {"zero_timestep", R"({"model": "timestep0.xml"})",
+       "timestep0.xml: option timestep must be a positive number (got 0)"},
+      {"number_overflow", R"({"duration_s": 1e999})", "malformed JSON: number overflow"},
+      {"null_vector", R"({"initial_q": null})", "initial_q: must not be null"},
+      {"null_push", R"({"scenario": "disturbance", "disturbance": {"pushes": [null]}})",
+       "disturbance.pushes[0]: must be an object (got null)"},
+      {"world_body", R"({"scenario": "disturbance", "disturbance": {"body": "world"}})",
+       "disturbance.body: 'world' is the world body"},
+      {"shorter_than_a_cycle",
+       R"({"duration_s": 0.0004, "task": {"start_s": 0, "score_to_s": 0.0004}})",
+       "duration_s: shorter than one control cycle, the model's timestep 0.001 s"},
+      {"empty_score_window", R"({"task": {"score_from_s": 0.0401, "score_to_s": 0.0405}})",
+       "task.score_to_s: the scored window from 0.0401 s holds no control cycle"},
   };
+  write("timestep0.xml", modelWith("timestep=\"0.001\"", "timestep=\"0\""));
   for (const Case& c : cases) {
     const fs::path config =
         c.config.empty() ? dir_ / "absent.json" : write(c.name + ".json", c.config);
@@ -207,6 +229,100 @@ TEST_F(Cli, DefaultOutputIsResultsLatestUnderTheWorkingDirectory) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir_ / "results/latest/circle.json"));
   EXPECT_TRUE(fs::exists(dir_ / "results/latest/circle.csv"));
+}
+
+TEST_F(Cli, CommandLineErrorsAreOneLineExitingTwo) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"frobnicate", "mpcbench: unknown command 'frobnicate' (valid: run, solve, list)\n"},
+      {"run", "mpcbench: config is required (see mpcbench --help)\n"},
+      {"run configs/circle.json --bogus",
+       "mpcbench: The following argument was not expected: --bogus (see mpcbench --help)\n"},
+      {"run configs/circle.json --out ''",
+       "mpcbench: --out: must name a file (got an empty path)\n"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Outcome r = mpcbench(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_EQ(r.err, message) << args;
+  }
+}
+
+TEST_F(Cli, AnOutputPathThatIsNotARegularFileIsRefusedBeforeTheRun) {
+  fs::create_directories(dir_ / "a_directory.json");
+  fs::create_symlink(dir_ / "target.json", dir_ / "link.json");
+  for (const std::string out : {"a_directory.json", "link.json", "trailing/"}) {
+    for (const char* command : {"run", "solve"}) {
+      const Outcome r = mpcbench(std::string(command) + " " + kCircle + " --out " + out, dir_);
+      EXPECT_EQ(r.code, 2) << command << " " << out;
+      EXPECT_EQ(r.err.rfind("mpcbench: --out ", 0), 0u) << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "target.json"));
+  EXPECT_TRUE(fs::is_symlink(dir_ / "link.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "link.csv") || fs::exists(dir_ / "a_directory.csv"));
+}
+
+TEST_F(Cli, AFailedWriteLeavesNeitherFileOfTheRun) {
+  // The metrics file cannot be renamed into place: its .tmp name is taken.
+  fs::create_directories(dir_ / "run.json.tmp");
+  const Outcome r = mpcbench(
+      "run configs/circle.json --set duration_s=0.05 "
+      "--set task.score_from_s=0 --out " +
+      (dir_ / "run.json").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("run.json: cannot be written: "), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "run.json") || fs::exists(dir_ / "run.csv") ||
+               fs::exists(dir_ / "run.csv.tmp"));
+}
+
+TEST_F(Cli, AMujocoErrorDuringTheRunIsOneLineNamingTheModel) {
+  // A stack too small for the contacts of an arm pushed into the floor:
+  // MuJoCo's own handler would print, wait for Enter and exit.
+  const fs::path model = write("small_stack.xml", modelWith("<mujoco model=\"iiwa14\">",
+                                                            "<mujoco model=\"iiwa14\">"
+                                                            "<size nstack=\"150\"/>"));
+  const fs::path out = dir_ / "run.json";
+  const Outcome r = mpcbench(
+      "run " + kCircle +
+          " --set scenario=disturbance --set duration_s=0.5 --set task.start_s=0 "
+          "--set task.score_from_s=0 --set task.score_to_s=0.5 --set solver.warmup_iterations=0 "
+          "--set model=" +
+          model.string() +
+          " --set 'disturbance.pushes=[{\"start_s\": 0, \"duration_s\": 0.4, "
+          "\"force_n\": [0, 0, -500]}]' --out " +
+          out.string(),
+      dir_);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("mpcbench: model file " + model.string() +
+                       ": MuJoCo error during the run: Stack overflow"),
+            std::string::npos)
+      << r.err;
+  // The error is the last line (after the run's progress line).
+  const std::string error = r.err.substr(r.err.find("mpcbench: "));
+  EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(out) || fs::exists(dir_ / "MUJOCO_LOG.TXT"));
+}
+
+TEST_F(Cli, ASolverDivergingInEqualComputeCalibrationIsADivergedResult) {
+  const std::string budget =
+      " --set solver.params.alpha=1e12 --set solver.budget.mode=equal_compute ";
+  const fs::path run = dir_ / "run.json", solve = dir_ / "solve.json";
+  // Tracking from the start, so that the first gradient is not zero.
+  Outcome r = mpcbench(
+      "run configs/circle.json --set duration_s=0.05 --set task.start_s=0 "
+      "--set task.score_from_s=0 --set solver.warmup_iterations=0" +
+      budget + "--out " + run.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto m = nlohmann::json::parse(slurp(run));
+  EXPECT_EQ(m["status"], "diverged");
+  EXPECT_NE(m["divergence"].get<std::string>().find("calibration"), std::string::npos);
+  r = mpcbench("solve configs/circle.json --solvers agd,ddp" + budget + "--out " + solve.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto s = nlohmann::json::parse(slurp(solve));
+  EXPECT_EQ(s["agd"]["status"], "diverged");
+  EXPECT_TRUE(s["agd"]["final_cost"].is_null());
+  EXPECT_EQ(s["ddp"]["status"], "max_iterations");
 }
 
 }  // namespace
