@@ -16,6 +16,7 @@ margin), at most 1), printing the diff.
 """
 import argparse
 import json
+import math
 import os
 import subprocess
 import sys
@@ -29,20 +30,65 @@ def fail(message):
     sys.exit(2)
 
 
+def is_number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
 def lookup(metrics, path):
+    """The number at a dotted path (list items by index), None if there is none."""
     value = metrics
     for part in path.split("."):
-        if isinstance(value, list):
+        if isinstance(value, list) and part.isdigit() and int(part) < len(value):
             value = value[int(part)]
         elif isinstance(value, dict) and part in value:
             value = value[part]
         else:
             return None
-    return value
+    return value if is_number(value) else None
+
+
+def load_gate(path):
+    """The gate file, checked whole before anything runs."""
+    try:
+        with open(path) as f:
+            gate = json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"{path}: {e}")
+
+    def need(ok, key, what):
+        if not ok:
+            fail(f"{path}: {key}: {what}")
+
+    need(isinstance(gate, dict), "the document", "must be an object")
+    need("margin" not in gate or (is_number(gate["margin"]) and gate["margin"] >= 0),
+         "margin", "must be a number >= 0")
+    runs = gate.get("runs")
+    need(isinstance(runs, list) and runs, "runs", "must be a non-empty array")
+    for i, entry in enumerate(runs):
+        key = f"runs[{i}]"
+        need(isinstance(entry, dict), key, "must be an object")
+        for field in ("name", "config", "solver"):
+            need(isinstance(entry.get(field), str) and entry[field], f"{key}.{field}",
+                 "must be a non-empty string")
+        need(isinstance(entry.get("set", {}), dict), f"{key}.set", "must be an object")
+        thresholds = entry.get("thresholds")
+        need(isinstance(thresholds, dict), f"{key}.thresholds", "must be an object")
+        for metric, threshold in thresholds.items():
+            need(is_number(threshold), f"{key}.thresholds.{metric}", "must be a number")
+    speed = gate.get("speed")
+    need(isinstance(speed, dict), "speed", "must be an object")
+    need(isinstance(speed.get("iterations"), int) and speed["iterations"] > 0,
+         "speed.iterations", "must be a positive integer")
+    need(is_number(speed.get("max_agd_over_ddp_iteration_time")),
+         "speed.max_agd_over_ddp_iteration_time", "must be a number")
+    return gate
 
 
 def mpcbench(args, exe):
-    result = subprocess.run([exe] + args, capture_output=True, text=True)
+    try:
+        result = subprocess.run([exe] + args, capture_output=True, text=True)
+    except OSError as e:
+        fail(f"--mpcbench {exe}: {e.strerror}")
     if result.returncode != 0:
         fail(f"mpcbench {' '.join(args)}: exit {result.returncode}: {result.stderr.strip()}")
     return result
@@ -92,16 +138,19 @@ def main():
     parser.add_argument("--margin", type=float, default=None)
     args = parser.parse_args()
 
-    try:
-        with open(args.gate) as f:
-            gate = json.load(f)
-    except (OSError, json.JSONDecodeError) as e:
-        fail(f"{args.gate}: {e}")
+    gate = load_gate(args.gate)
+    if args.margin is not None and not (math.isfinite(args.margin) and args.margin >= 0):
+        fail(f"--margin {args.margin}: must be a number >= 0")
+    solvers = {entry["solver"] for entry in gate["runs"]} | {"agd", "ddp"}
     overrides = []
     for o in args.override:
         if ":" not in o or "=" not in o:
             fail(f"--override {o}: expected SOLVER:key.path=value")
-        overrides.append(tuple(o.split(":", 1)))
+        solver, assignment = o.split(":", 1)
+        if solver not in solvers:
+            fail(f"--override {o}: no gate run uses solver '{solver}' "
+                 f"(runs use: {', '.join(sorted(solvers))})")
+        overrides.append((solver, assignment))
     margin = args.margin if args.margin is not None else gate.get("margin", 0.2)
 
     rows, failures = [], []
@@ -127,12 +176,20 @@ def main():
 
     print(f"{'run':<18} {'metric':<34} {'threshold':>10} {'measured':>10}  verdict")
     for name, metric, threshold, value, ok in rows:
-        shown = f"{value:.3f}" if isinstance(value, float) else str(value)
+        if value is None:
+            shown = "missing"
+        else:
+            shown = f"{value:.3f}" if isinstance(value, float) else str(value)
         print(f"{name:<18} {metric:<34} {str(threshold):>10} {shown:>10}  {'pass' if ok else 'FAIL'}")
         if not ok:
             failures.append(f"{name} {metric} = {shown} (threshold {threshold})")
 
     if args.update:
+        broken = [f for f in failures if " status = " in f]
+        if broken:
+            print("gate: not updating from runs that did not end ok: " + "; ".join(broken),
+                  file=sys.stderr)
+            sys.exit(1)
         before = open(args.gate).read()
         after = json.dumps(gate, indent=2) + "\n"
         with open(args.gate, "w") as f:

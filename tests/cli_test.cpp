@@ -1,4 +1,5 @@
-// The mpcbench binary as a user runs it: exit codes, messages, files.
+// mpcbench and the regression gate (harness/gate.py) as a user runs them:
+// exit codes, messages, files.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -43,9 +44,20 @@ class Cli : public ::testing::Test {
 
   // Runs `mpcbench ARGS` from `cwd` (the repo root unless given).
   Outcome mpcbench(const std::string& args, const fs::path& cwd = MPC_SOURCE_DIR) {
+    return shell(std::string(MPCBENCH_EXE) + " " + args, cwd);
+  }
+
+  // Runs `harness/gate.py ARGS` against this build's mpcbench.
+  Outcome gate(const std::string& args) {
+    return shell(
+        "/usr/bin/python3 harness/gate.py --mpcbench " + std::string(MPCBENCH_EXE) + " " + args,
+        MPC_SOURCE_DIR);
+  }
+
+  Outcome shell(const std::string& command_line, const fs::path& cwd) {
     const fs::path err = dir_ / "stderr.txt";
     const std::string command =
-        "cd '" + cwd.string() + "' && " + MPCBENCH_EXE + " " + args + " 2>'" + err.string() + "'";
+        "cd '" + cwd.string() + "' && " + command_line + " 2>'" + err.string() + "'";
     FILE* pipe = popen(command.c_str(), "r");
     std::string out;
     char buffer[4096];
@@ -323,6 +335,60 @@ TEST_F(Cli, ASolverDivergingInEqualComputeCalibrationIsADivergedResult) {
   EXPECT_EQ(s["agd"]["status"], "diverged");
   EXPECT_TRUE(s["agd"]["final_cost"].is_null());
   EXPECT_EQ(s["ddp"]["status"], "max_iterations");
+}
+
+TEST_F(Cli, ABadGateFileOrArgumentIsOneLineExitingTwoBeforeAnyRun) {
+  const std::string run =
+      R"({"name": "r", "config": "circle.json", "solver": "agd", "thresholds": {"x": 1}})";
+  const std::string speed = R"("speed": {"iterations": 5, "max_agd_over_ddp_iteration_time": 1})";
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"[]", "the document: must be an object"},
+      {"{" + speed + "}", "runs: must be a non-empty array"},
+      {R"({"runs": [{}], )" + speed + "}", "runs[0].name: must be a non-empty string"},
+      {R"({"runs": [)" + run + "]}", "speed: must be an object"},
+      {R"({"runs": [{"name": "r", "config": "c", "solver": "agd", "thresholds": {"x": "1"}}], )" +
+           speed + "}",
+       "runs[0].thresholds.x: must be a number"},
+  };
+  for (const auto& [text, message] : files) {
+    const fs::path file = write("gate.json", text);
+    const Outcome r = gate("--gate " + file.string());
+    EXPECT_EQ(r.code, 2) << text;
+    EXPECT_EQ(r.err, "gate: " + file.string() + ": " + message + "\n") << text;
+  }
+  const fs::path valid = write("valid.json", R"({"runs": [)" + run + "], " + speed + "}");
+  const std::vector<std::pair<std::string, std::string>> arguments = {
+      {"--margin nan", "gate: --margin nan: must be a number >= 0\n"},
+      {"--override sqp:solver.params.alpha=1",
+       "gate: --override sqp:solver.params.alpha=1: no gate run uses solver 'sqp' "
+       "(runs use: agd, ddp)\n"},
+  };
+  for (const auto& [args, message] : arguments) {
+    const Outcome r = gate("--gate " + valid.string() + " " + args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_EQ(r.err, message) << args;
+  }
+  const Outcome r = shell(
+      "/usr/bin/python3 harness/gate.py --mpcbench /no/such/mpcbench --gate " + valid.string(),
+      MPC_SOURCE_DIR);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "gate: --mpcbench /no/such/mpcbench: No such file or directory\n");
+}
+
+TEST_F(Cli, GateUpdateRefusesToLearnThresholdsFromADivergedRun) {
+  const std::string text =
+      R"({"runs": [{"name": "diverging", "config": "circle.json", "solver": "agd",
+          "set": {"duration_s": 0.1, "task.start_s": 0, "task.score_from_s": 0,
+                  "solver.warmup_iterations": 0, "solver.params.alpha": 1e12},
+          "thresholds": {"tracking_error_mm.rms": 100}}],
+          "speed": {"iterations": 5, "max_agd_over_ddp_iteration_time": 1}})";
+  const fs::path file = write("gate.json", text);
+  const Outcome r = gate("--gate " + file.string() + " --update");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("not updating from runs that did not end ok: diverging status = diverged"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(slurp(file), text);
 }
 
 }  // namespace
