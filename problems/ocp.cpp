@@ -186,6 +186,12 @@ void Ocp::calcDiff(const std::vector<Vec>& xs, const std::vector<Vec>& us, bool 
   derivatives_current_ = true;
 }
 
+void Ocp::costDerivatives(int k, const VecRef& x, const VecRef& u, bool hessians) {
+  if (!derivatives_current_)
+    throw std::logic_error("Ocp::costDerivatives needs calcDiff after the last change");
+  costDerivatives(nodes_[k], x, u, k, k == horizon(), hessians);
+}
+
 void Ocp::gradient(std::vector<Vec>& grad) {
   if (!derivatives_current_)
     throw std::logic_error("Ocp::gradient needs calcDiff after the last change of x0 or targets");

@@ -87,10 +87,9 @@ class Ocp {
   double gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std::vector<Vec>& grad);
   const NodeData& node(int k) const { return nodes_[k]; }
   // Node k's cost derivatives alone, from the kinematics and gravity terms the
-  // last calcDiff left in node(k).dyn (calcDiff's cost part, for benchmarks).
-  void costDerivatives(int k, const VecRef& x, const VecRef& u, bool hessians) {
-    costDerivatives(nodes_[k], x, u, k, k == horizon(), hessians);
-  }
+  // last calcDiff left in node(k).dyn (calcDiff's cost part, for benchmarks);
+  // throws std::logic_error when the problem changed since then.
+  void costDerivatives(int k, const VecRef& x, const VecRef& u, bool hessians);
 
   // The running cost's terms (not scaled by dt) at one state and torque.
   CostTerms runningTerms(const VecRef& x, const VecRef& u, const Eigen::Vector3d& target,

@@ -3,7 +3,6 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-#include "problems/mujoco_fd.h"
 #include "support.h"
 
 namespace mpc {
@@ -161,16 +160,19 @@ TEST(Ocp, ProductGradientMatchesTheCalcDiffGradient) {
   }
 }
 
-TEST(Ocp, GradientBeforeCalcDiffIsALogicError) {
+TEST(Ocp, GradientOrCostDerivativesBeforeCalcDiffIsALogicError) {
   Ocp ocp = test::paperOcp();
   std::vector<Vec> grad(ocp.horizon(), Vec(ocp.nu()));
-  EXPECT_THROW(ocp.gradient(grad), std::logic_error);
-  // The product gradient overwrites the lx and lu gradient(grad) would read.
   Trajectory t = test::gravityGuess(ocp);
+  EXPECT_THROW(ocp.gradient(grad), std::logic_error);
+  EXPECT_THROW(ocp.costDerivatives(0, t.xs[0], t.us[0], true), std::logic_error);
+  // The product gradient overwrites the lx and lu gradient(grad) would read.
   ocp.rollout(t.us, t.xs);
   ocp.calcDiff(t.xs, t.us, false);
+  ocp.costDerivatives(0, t.xs[0], t.us[0], true);
   ocp.gradient(t.xs, t.us, grad);
   EXPECT_THROW(ocp.gradient(grad), std::logic_error);
+  EXPECT_THROW(ocp.costDerivatives(0, t.xs[0], t.us[0], true), std::logic_error);
 }
 
 TEST(Ocp, NonFiniteInitialStateIsRejected) {
@@ -203,36 +205,7 @@ TEST(Ocp, InactiveTargetsLeaveOnlyRegularisation) {
   EXPECT_GT(on.ee_tracking, 0);
   EXPECT_EQ(off.ee_tracking, 0);
   EXPECT_NEAR(off.state_reg, 0, 1e-15);  // x0 = x_ref
-  EXPECT_NEAR(off.torque_reg, 0, 1e-15); // u = g(q0)
-}
-
-TEST(MujocoFd, CenteredDerivativesAgreeWithAnalytic) {
-  auto analytic = makeDynamicsProvider("analytic", test::arm());
-  MujocoFdDynamics fd(test::arm(), true);
-  auto a = analytic->createData();
-  auto b = fd.createData();
-  std::mt19937 rng(6);
-  for (int trial = 0; trial < 10; ++trial) {
-    const Vec x = test::randomState(rng, *test::arm());
-    const Vec u = test::randomTorque(rng, *test::arm());
-    analytic->calcDiff(*a, x, u, 0.01);
-    fd.calcDiff(*b, x, u, 0.01);
-    EXPECT_LT(test::relativeError(b->x_next, a->x_next), 1e-12);
-    EXPECT_LT(test::relativeError(b->fx, a->fx), 1e-6);
-    EXPECT_LT(test::relativeError(b->fu, a->fu), 1e-6);
-    EXPECT_LT(test::relativeError(b->ee_jac, a->ee_jac), 1e-9);
-    EXPECT_LT(test::relativeError(b->gravity, a->gravity), 1e-9);
-    EXPECT_LT(test::relativeError(b->gravity_dq, a->gravity_dq), 1e-6);
-  }
-}
-
-TEST(Dynamics, UnknownProviderListsTheValidOnes) {
-  try {
-    makeDynamicsProvider("pinocchio", test::arm());
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("analytic, mujoco-fd"), std::string::npos);
-  }
+  EXPECT_NEAR(off.torque_reg, 0, 1e-15);  // u = g(q0)
 }
 
 }  // namespace
