@@ -4,6 +4,7 @@
 #include <IpTNLP.hpp>
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <stdexcept>
 
@@ -203,6 +204,7 @@ class OcpNlp : public Ipopt::TNLP {
                              Number inf_pr, Number inf_du, Number, Number, Number, Number, Number,
                              Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
+    if (error_) return false;
     if (iter > result_.iterations) tracker_.record(obj_value, kkt_error_);
     kkt_error_ = mode == Ipopt::RegularMode ? std::max(inf_pr, inf_du)
                                             : std::numeric_limits<double>::quiet_NaN();
@@ -221,6 +223,8 @@ class OcpNlp : public Ipopt::TNLP {
   // Ipopt's last iterate's controls; empty when Ipopt ended without one.
   const std::vector<Vec>& finalControls() const { return final_us_; }
   bool stoppedByWallClock() const { return wall_clock_stop_; }
+  // The exception an OCP evaluation threw, if one did.
+  std::exception_ptr error() const { return error_; }
   // max(inf_pr, inf_du) at the last iterate Ipopt reported (NaN if unknown).
   double kktError() const { return kkt_error_; }
 
@@ -242,14 +246,18 @@ class OcpNlp : public Ipopt::TNLP {
     if (!evaluated_) {
       Stopwatch clock;
       bool finite = true;
-      cost_ = ocp_.terminalCost(xs_[N_]);
-      for (int k = 0; k < N_; ++k) {
-        cost_ += ocp_.step(k, xs_[k], us_[k], f_[k]);
-        finite = finite && f_[k].allFinite();
-      }
+      values_finite_ = false;
+      evaluated_ = true;
+      if (!guarded([&] {
+            cost_ = ocp_.terminalCost(xs_[N_]);
+            for (int k = 0; k < N_; ++k) {
+              cost_ += ocp_.step(k, xs_[k], us_[k], f_[k]);
+              finite = finite && f_[k].allFinite();
+            }
+          }))
+        return false;
       values_finite_ = finite && std::isfinite(cost_);
       result_.times.rollout_us += clock.us();
-      evaluated_ = true;
     }
     return values_finite_;
   }
@@ -260,7 +268,9 @@ class OcpNlp : public Ipopt::TNLP {
   bool differentiate() {
     if (!differentiated_) {
       Stopwatch clock;
-      ocp_.calcDiff(xs_, us_, gauss_newton_);
+      derivatives_finite_ = false;
+      differentiated_ = true;
+      if (!guarded([&] { ocp_.calcDiff(xs_, us_, gauss_newton_); })) return false;
       result_.times.derivatives_us += clock.us();
       bool finite = ocp_.node(N_).lx.allFinite();
       for (int k = 0; k < N_; ++k) {
@@ -269,9 +279,23 @@ class OcpNlp : public Ipopt::TNLP {
                  n.dyn->fu.allFinite();
       }
       derivatives_finite_ = finite;
-      differentiated_ = true;
     }
     return derivatives_finite_;
+  }
+
+  // Ipopt turns an exception from a callback into a plain failed solve; one
+  // from the OCP (a MuJoCo error) is kept instead, stops Ipopt, and is
+  // rethrown to the caller after OptimizeTNLP.
+  template <class F>
+  bool guarded(F&& f) {
+    if (error_) return false;
+    try {
+      f();
+      return true;
+    } catch (...) {
+      error_ = std::current_exception();
+      return false;
+    }
   }
 
   Ocp& ocp_;
@@ -286,6 +310,7 @@ class OcpNlp : public Ipopt::TNLP {
   bool evaluated_ = false, values_finite_ = false;
   bool differentiated_ = false, derivatives_finite_ = false;
   double kkt_error_ = std::numeric_limits<double>::quiet_NaN();  // unknown before iter 0
+  std::exception_ptr error_;
   bool wall_clock_stop_ = false;
   std::vector<Vec> final_us_;
 };
@@ -367,6 +392,7 @@ SolveResult IpoptSolver::solve(Ocp& ocp, Trajectory& trajectory, const Budget& b
   auto* nlp = new OcpNlp(ocp, trajectory, gauss_newton_, torque_bounds_, tracker, result);
   const Ipopt::SmartPtr<Ipopt::TNLP> owner = nlp;
   const Ipopt::ApplicationReturnStatus ipopt_status = app_->ipopt->OptimizeTNLP(owner);
+  if (nlp->error()) std::rethrow_exception(nlp->error());
   result.status = toSolveStatus(ipopt_status, nlp->stoppedByWallClock());
 
   // Ipopt's last iterate is the answer, also after a stall or a failed

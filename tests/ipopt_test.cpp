@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "problems/analytic.h"
 #include "solvers/registry.h"
 #include "tests/support.h"
 
@@ -171,13 +172,41 @@ TEST(Ipopt, AZeroToleranceRunPastConvergenceReportsNoFalseKktError) {
   auto trajectory = gravityGuess(ocp);
   const auto result = mpc::makeSolver("ipopt")->solve(ocp, trajectory, budget(300, 0));
   ASSERT_GT(result.trace.size(), 20u);
-  int unknown = 0;
+  int unknown = 0, known = 0;
   for (size_t i = 10; i < result.trace.size(); ++i) {
-    if (std::isnan(result.trace[i].grad_norm)) ++unknown;
-    else EXPECT_LT(result.trace[i].grad_norm, 0.1) << "iteration " << i + 1;
+    if (std::isnan(result.trace[i].grad_norm)) {
+      ++unknown;
+    } else {
+      ++known;
+      EXPECT_LT(result.trace[i].grad_norm, 0.1) << "iteration " << i + 1;
+    }
   }
   EXPECT_GT(unknown, 0) << "the run never entered the restoration phase: this test tests nothing";
+  EXPECT_GT(known, 100) << "regular-mode KKT errors must still be reported";
   EXPECT_NEAR(result.cost, result.trace[10].cost, 1e-12);
+}
+
+// Dynamics whose derivatives fail as MuJoCo's would on a stack overflow.
+class FailingDerivatives : public mpc::AnalyticDynamics {
+ public:
+  using mpc::AnalyticDynamics::AnalyticDynamics;
+  void calcDiff(mpc::DynamicsData&, const mpc::VecRef&, const mpc::VecRef&,
+                double) const override {
+    throw mpc::MujocoError("Stack overflow");
+  }
+};
+
+TEST(Ipopt, AnExceptionFromTheOcpReachesTheCallerInsteadOfAFailedSolve) {
+  // Ipopt itself would catch it and report a plain failure.
+  mpc::OcpSettings settings;
+  mpc::Ocp ocp(std::make_shared<FailingDerivatives>(mpc::test::arm()), settings);
+  auto trajectory = gravityGuess(ocp);
+  auto solver = mpc::makeSolver("ipopt");
+  EXPECT_THROW(solver->solve(ocp, trajectory, budget(10, 1e-8)), mpc::MujocoError);
+  // The solver is fine afterwards.
+  auto good = circleOcp();
+  auto t = gravityGuess(good);
+  EXPECT_EQ(solver->solve(good, t, budget(50, 1e-8)).status, mpc::SolveStatus::Converged);
 }
 
 TEST(Ipopt, WallClockBudgetStopsALongHorizon) {
