@@ -33,16 +33,21 @@ std::shared_ptr<const ArmModel> ArmModel::load(const std::string& path) {
   if (!std::ifstream(path).good()) fail(path, "cannot be read");
   std::array<char, 1000> error{};
   std::string warning;
-  load_warning = &warning;
   MjModelPtr model;
-  try {
-    model.reset(mj_loadXML(path.c_str(), nullptr, error.data(), error.size()));
-  } catch (const MujocoError& e) {
-    load_warning = nullptr;
-    fail(path, std::string("does not load: ") + e.what());
+  {
+    struct Collect {  // the handler writes to `warning` only while loading
+      explicit Collect(std::string* w) { load_warning = w; }
+      ~Collect() { load_warning = nullptr; }
+    } collect(&warning);
+    try {
+      model.reset(mj_loadXML(path.c_str(), nullptr, error.data(), error.size()));
+    } catch (const MujocoError& e) {
+      fail(path, std::string("does not load: ") + e.what());
+    }
   }
-  load_warning = nullptr;
   if (!model) fail(path, std::string("does not load: ") + error.data());
+  // Parse warnings come through the handler, compile warnings in `error`.
+  if (warning.empty()) warning = error.data();
   if (!warning.empty()) fail(path, "MuJoCo warns while loading it: " + warning);
   const mjModel* m = model.get();
   if (!(m->opt.timestep > 0 && std::isfinite(m->opt.timestep))) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
 
 #include "support.h"
 
@@ -80,6 +81,16 @@ TEST(Model, NoJointsABadTimestepAndLoadWarningsAreRejectedNamingTheFile) {
       rejectionOf("nan", "<mujoco><option timestep=\"nan\"/>" + arm + "</mujoco>");
   EXPECT_NE(message.find("MuJoCo warns while loading it: XML contains a 'NaN'"), std::string::npos)
       << message;
+  // A compile-time warning: MuJoCo's test step finds the dynamics unstable.
+  std::ifstream in(std::string(MPC_SOURCE_DIR) + "/problems/models/iiwa14.xml");
+  std::string iiwa((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string gravity = "gravity=\"0 0 -9.81\"";
+  ASSERT_NE(iiwa.find(gravity), std::string::npos);
+  const std::string unstable = rejectionOf(
+      "gravity", iiwa.replace(iiwa.find(gravity), gravity.size(), "gravity=\"0 0 -1e300\""));
+  EXPECT_NE(unstable.find("MuJoCo warns while loading it: Nan, Inf or huge value in QACC"),
+            std::string::npos)
+      << unstable;
 }
 
 TEST(Model, ArmWithoutMotorsIsRejected) {
