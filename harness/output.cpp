@@ -14,35 +14,34 @@ namespace mpc {
 void writeFilesAtomically(const std::vector<OutputFile>& files) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  auto removeAll = [&](size_t renamed) {
-    for (size_t i = 0; i < files.size(); ++i) {
-      fs::remove(files[i].path + ".tmp", ec);
-      if (i < renamed) fs::remove(files[i].path, ec);
-    }
+  size_t written = 0, renamed = 0;
+  const auto undo = [&] {
+    for (size_t i = 0; i < written; ++i)
+      fs::remove(i < renamed ? files[i].path : files[i].path + ".tmp", ec);
   };
-  for (const OutputFile& f : files) {
+  const auto failed = [&](const std::string& path, const std::string& why) {
+    undo();
+    throw std::runtime_error(path + ": cannot be written: " + why);
+  };
+  for (; written < files.size(); ++written) {
+    const OutputFile& f = files[written];
     const fs::path target(f.path);
     if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
-    if (ec) {
-      removeAll(0);
-      throw std::runtime_error(f.path + ": cannot create its directory: " + ec.message());
-    }
-    std::ofstream out(f.path + ".tmp", std::ios::binary | std::ios::trunc);
+    if (ec) failed(f.path, "cannot create its directory: " + ec.message());
+    const std::string tmp = f.path + ".tmp";
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out.is_open()) failed(f.path, std::strerror(errno));
     out << f.content;
     out.close();
     if (!out) {
       const std::string why = std::strerror(errno);
-      removeAll(0);
-      throw std::runtime_error(f.path + ": cannot be written: " + why);
+      fs::remove(tmp, ec);
+      failed(f.path, why);
     }
   }
-  for (size_t i = 0; i < files.size(); ++i) {
-    fs::rename(files[i].path + ".tmp", files[i].path, ec);
-    if (ec) {
-      const std::string why = ec.message();
-      removeAll(i);
-      throw std::runtime_error(files[i].path + ": cannot be written: " + why);
-    }
+  for (; renamed < files.size(); ++renamed) {
+    fs::rename(files[renamed].path + ".tmp", files[renamed].path, ec);
+    if (ec) failed(files[renamed].path, ec.message());
   }
 }
 

@@ -14,8 +14,10 @@ struct OutputFile {
 
 // Writes each file's content to path + ".tmp", then renames them over their
 // paths in order, so no reader (or crashed run) ever sees half a file. Creates
-// missing parent directories. On a failure no file of the set is left, new
-// or old, nor any .tmp; throws std::runtime_error naming the file and why.
+// missing parent directories. On a failure it removes what it wrote (its
+// .tmp files, and the files it had renamed into place, so a file one of
+// those replaced is gone too) and leaves the paths it had not reached as they
+// were; throws std::runtime_error naming the file and why.
 void writeFilesAtomically(const std::vector<OutputFile>& files);
 
 // Throws InputError unless path is absent or a regular file: renaming over a

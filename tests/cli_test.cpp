@@ -276,7 +276,8 @@ TEST_F(Cli, AnOutputPathThatIsNotARegularFileIsRefusedBeforeTheRun) {
 }
 
 TEST_F(Cli, AFailedWriteLeavesNeitherFileOfTheRun) {
-  // The metrics file cannot be renamed into place: its .tmp name is taken.
+  // The metrics file cannot be written: its .tmp name is a directory. (The
+  // rename's undo is tested in output_test.cpp.)
   fs::create_directories(dir_ / "run.json.tmp");
   const Outcome r = mpcbench(
       "run configs/circle.json --set duration_s=0.05 "
@@ -286,6 +287,7 @@ TEST_F(Cli, AFailedWriteLeavesNeitherFileOfTheRun) {
   EXPECT_NE(r.err.find("run.json: cannot be written: "), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "run.json") || fs::exists(dir_ / "run.csv") ||
                fs::exists(dir_ / "run.csv.tmp"));
+  EXPECT_TRUE(fs::is_directory(dir_ / "run.json.tmp"));
 }
 
 TEST_F(Cli, AMujocoErrorDuringTheRunIsOneLineNamingTheModel) {
@@ -346,9 +348,13 @@ TEST_F(Cli, ABadGateFileOrArgumentIsOneLineExitingTwoBeforeAnyRun) {
       {"{" + speed + "}", "runs: must be a non-empty array"},
       {R"({"runs": [{}], )" + speed + "}", "runs[0].name: must be a non-empty string"},
       {R"({"runs": [)" + run + "]}", "speed: must be an object"},
-      {R"({"runs": [{"name": "r", "config": "c", "solver": "agd", "thresholds": {"x": "1"}}], )" +
+      {R"({"runs": [{"name": "r", "config": "circle.json", "solver": "agd", )"
+       R"("thresholds": {"x": "1"}}], )" +
            speed + "}",
        "runs[0].thresholds.x: must be a number"},
+      {R"({"runs": [{"name": "r", "config": "c.json", "solver": "agd", "thresholds": {}}], )" +
+           speed + "}",
+       "runs[0].config: no such file configs/c.json"},
   };
   for (const auto& [text, message] : files) {
     const fs::path file = write("gate.json", text);
@@ -361,7 +367,7 @@ TEST_F(Cli, ABadGateFileOrArgumentIsOneLineExitingTwoBeforeAnyRun) {
       {"--margin nan", "gate: --margin nan: must be a number >= 0\n"},
       {"--override sqp:solver.params.alpha=1",
        "gate: --override sqp:solver.params.alpha=1: no gate run uses solver 'sqp' "
-       "(runs use: agd, ddp)\n"},
+       "(runs use: agd)\n"},
   };
   for (const auto& [args, message] : arguments) {
     const Outcome r = gate("--gate " + valid.string() + " " + args);
@@ -385,7 +391,7 @@ TEST_F(Cli, GateUpdateRefusesToLearnThresholdsFromADivergedRun) {
   const fs::path file = write("gate.json", text);
   const Outcome r = gate("--gate " + file.string() + " --update");
   EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find("not updating from runs that did not end ok: diverging status = diverged"),
+  EXPECT_NE(r.err.find("not updating, these would fail the next gate: diverging status = diverged"),
             std::string::npos)
       << r.err;
   EXPECT_EQ(slurp(file), text);
