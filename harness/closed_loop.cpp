@@ -35,15 +35,19 @@ class Progress {
         tty_(isatty(STDERR_FILENO)),
         label_(std::move(label)),
         duration_s_(duration_s) {}
+  // Ends the line on a terminal also when the run ends by an exception, so
+  // that an error message starts a line of its own.
+  ~Progress() {
+    if (enabled_ && tty_ && next_s_ > 0) std::fprintf(stderr, "\n");
+  }
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
   void update(double t_s) {
     if (!enabled_ || t_s < next_s_) return;
     next_s_ = t_s + (tty_ ? 0.1 : 2.0);
     std::fprintf(stderr, tty_ ? "\r%s: t = %.1f of %.1f s" : "%s: t = %.1f of %.1f s\n",
                  label_.c_str(), t_s, duration_s_);
     std::fflush(stderr);
-  }
-  void finish() {
-    if (enabled_ && tty_) std::fprintf(stderr, "\n");
   }
 
  private:
@@ -77,7 +81,7 @@ Simulation simulateUnchecked(const Config& c, bool show_progress, const std::str
   const mjModel* m = arm.mj();
   const int nv = arm.nv();
   const double plant_dt = m->opt.timestep;
-  const long cycles = std::lround(c.duration_s / plant_dt);
+  const long cycles = cycleCount(c.duration_s, plant_dt);
   const int site = arm.eeSite();
   const int body = mj_name2id(m, mjOBJ_BODY, c.disturbance.body.c_str());
 
@@ -125,6 +129,7 @@ Simulation simulateUnchecked(const Config& c, bool show_progress, const std::str
         sim.budget["calibration"] = toJson(calibration);
       } catch (const CalibrationDiverged& e) {
         diverge(0, e.what());
+        budget.iterations = 0;  // no count was fitted
       }
     }
   }
@@ -211,7 +216,6 @@ Simulation simulateUnchecked(const Config& c, bool show_progress, const std::str
     if (plantDiverged(d, nv)) diverge(i, "the plant's state went bad (MuJoCo reset it)");
     progress.update(t + plant_dt);
   }
-  progress.finish();
   for (int s = 0; s < static_cast<int>(status_counts.size()); ++s)
     if (status_counts[s] > 0)
       sim.status_counts[toString(static_cast<SolveStatus>(s))] = status_counts[s];

@@ -1,6 +1,7 @@
 #include "harness/config.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -162,12 +163,15 @@ void parseTask(Params& p, Config& c) {
   if (!(task.score_to_s > task.score_from_s))
     fail(t.keyPath("score_to_s"), "must be > task.score_from_s = " + show(task.score_from_s) +
                                       " (got " + show(task.score_to_s) + ")");
-  // One control cycle per plant step: a window shorter than one scores nothing.
+  // One control cycle per plant step, scored as the metrics score them.
   const double cycle_s = c.arm->mj()->opt.timestep;
-  if (c.duration_s < cycle_s)
+  const long cycles = cycleCount(c.duration_s, cycle_s);
+  if (cycles < 1)
     fail("duration_s", "shorter than one control cycle, the model's timestep " + show(cycle_s) +
                            " s (got " + show(c.duration_s) + ")");
-  if (std::min(task.score_to_s, c.duration_s) - task.score_from_s < cycle_s)
+  const size_t n = static_cast<size_t>(cycles);
+  if (std::min(cycleAt(task.score_to_s, cycle_s), n) <=
+      std::min(cycleAt(task.score_from_s, cycle_s), n))
     fail(t.keyPath("score_to_s"), "the scored window from " + show(task.score_from_s) +
                                       " s holds no control cycle of " + show(cycle_s) + " s");
   t.finish();
@@ -248,6 +252,14 @@ void parseSolver(Params& p, Config& c) {
 }  // namespace
 
 const char* toString(BudgetMode mode) { return kBudgetModes[static_cast<int>(mode)]; }
+
+long cycleCount(double duration_s, double timestep_s) {
+  return std::lround(duration_s / timestep_s);
+}
+
+size_t cycleAt(double t_s, double timestep_s) {
+  return static_cast<size_t>(std::max(0.0, std::ceil(t_s / timestep_s - 1e-9)));
+}
 
 Config parseConfig(const nlohmann::json& doc, const std::string& base_dir) {
   try {

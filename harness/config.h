@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -78,6 +79,13 @@ struct Config {
   std::shared_ptr<const ArmModel> arm;               // loaded from model
   std::shared_ptr<const DynamicsProvider> dynamics;  // provider over arm
 };
+
+// The run's time grid: cycle i runs at t = i timestep, and a run has
+// cycleCount(duration_s, timestep) cycles.
+long cycleCount(double duration_s, double timestep_s);
+// The first cycle at or after t (a tolerance so that 2.0 s is cycle 2000
+// despite rounding in 0.001).
+size_t cycleAt(double t_s, double timestep_s);
 
 // Parses a config document; relative model paths resolve against base_dir.
 // Throws InputError naming the key path ("ocp.dt_s: must be in (0, 1] (got -1)").

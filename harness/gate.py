@@ -9,10 +9,12 @@ iteration budget so the metrics are deterministic), compares each listed
 metric with its threshold (a metric must be <= its threshold; "status" must
 be "ok"), times AGD against DDP per iteration in one `mpcbench solve`
 process (a ratio, never an absolute time), prints one table row per check
-and exits 1 naming every failure. --override applies a --set to the runs of
-one solver (how the tests degrade it on purpose). --update re-measures and
-rewrites the thresholds as measured x (1 + margin) (the speed ratio: x (1 + 5
-margin), at most 1), printing the diff.
+and exits 1 naming every failure (2 on a bad gate file or argument).
+--override applies a --set to the runs of one solver (how the tests degrade
+it on purpose; not to the speed check). --update re-measures and rewrites
+the thresholds as measured x (1 + margin), rounded up (the speed ratio: x (1
++ 5 margin), at most 1), printing the diff; it refuses when a run did not
+end ok or a metric is missing.
 """
 import argparse
 import json
@@ -25,9 +27,10 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def fail(message):
+def fail(message, code=2):
+    """Exit 2 on bad input; code 1 when a check or a run fails."""
     print(f"gate: {message}", file=sys.stderr)
-    sys.exit(2)
+    sys.exit(code)
 
 
 def is_number(value):
@@ -45,6 +48,11 @@ def lookup(metrics, path):
         else:
             return None
     return value if is_number(value) else None
+
+
+def round_up(x):
+    """To 3 decimals, never below x: a threshold must pass the run it came from."""
+    return math.ceil(x * 1000) / 1000
 
 
 def load_gate(path):
@@ -70,7 +78,12 @@ def load_gate(path):
         for field in ("name", "config", "solver"):
             need(isinstance(entry.get(field), str) and entry[field], f"{key}.{field}",
                  "must be a non-empty string")
-        need(isinstance(entry.get("set", {}), dict), f"{key}.set", "must be an object")
+        need(os.path.isfile(os.path.join(ROOT, "configs", entry["config"])), f"{key}.config",
+             f"no such file configs/{entry['config']}")
+        sets = entry.get("set", {})
+        need(isinstance(sets, dict), f"{key}.set", "must be an object")
+        for k, v in sets.items():
+            need(v is not None, f"{key}.set.{k}", "must not be null")
         thresholds = entry.get("thresholds")
         need(isinstance(thresholds, dict), f"{key}.thresholds", "must be an object")
         for metric, threshold in thresholds.items():
@@ -90,7 +103,9 @@ def mpcbench(args, exe):
     except OSError as e:
         fail(f"--mpcbench {exe}: {e.strerror}")
     if result.returncode != 0:
-        fail(f"mpcbench {' '.join(args)}: exit {result.returncode}: {result.stderr.strip()}")
+        # mpcbench's error is its last line (progress lines come before it).
+        lines = result.stderr.strip().splitlines() or ["(no message)"]
+        fail(f"mpcbench {' '.join(args)}: exit {result.returncode}: {lines[-1]}", code=1)
     return result
 
 
@@ -116,8 +131,7 @@ def speed_ratio(speed, exe, overrides, workdir):
             "--set", f"solver.budget.iterations={speed['iterations']}",
             "--set", "solver.budget.mode=\"iterations\"", "--out", out]
     for solver, assignment in overrides:
-        if solver in ("agd", "ddp") and assignment.startswith("solver.params"):
-            print(f"gate: note: {solver}:{assignment} is not applied to the speed check")
+        print(f"gate: note: {solver}:{assignment} is not applied to the speed check")
     mpcbench(args, exe)
     with open(out) as f:
         study = json.load(f)
@@ -141,7 +155,7 @@ def main():
     gate = load_gate(args.gate)
     if args.margin is not None and not (math.isfinite(args.margin) and args.margin >= 0):
         fail(f"--margin {args.margin}: must be a number >= 0")
-    solvers = {entry["solver"] for entry in gate["runs"]} | {"agd", "ddp"}
+    solvers = {entry["solver"] for entry in gate["runs"]}
     overrides = []
     for o in args.override:
         if ":" not in o or "=" not in o:
@@ -162,7 +176,7 @@ def main():
             for path, threshold in entry["thresholds"].items():
                 value = lookup(metrics, path)
                 if args.update and value is not None:
-                    entry["thresholds"][path] = threshold = round(value * (1 + margin), 3)
+                    entry["thresholds"][path] = threshold = round_up(value * (1 + margin))
                 ok = value is not None and value <= threshold
                 rows.append((entry["name"], path, threshold, value, ok))
         speed = gate["speed"]
@@ -170,7 +184,8 @@ def main():
         if args.update:
             # Timing ratios wander more than deterministic metrics on a shared
             # machine: five margins, capped where AGD would lose its advantage.
-            speed["max_agd_over_ddp_iteration_time"] = round(min(1.0, ratio * (1 + 5 * margin)), 3)
+            speed["max_agd_over_ddp_iteration_time"] = min(
+                1.0, round_up(ratio * (1 + 5 * margin)))
         limit = speed["max_agd_over_ddp_iteration_time"]
         rows.append(("speed", "agd/ddp time per iteration", limit, round(ratio, 3), ratio <= limit))
 
@@ -185,11 +200,11 @@ def main():
             failures.append(f"{name} {metric} = {shown} (threshold {threshold})")
 
     if args.update:
-        broken = [f for f in failures if " status = " in f]
+        # Thresholds learnt from a failed run, or kept for a missing metric,
+        # would fail the next gate.
+        broken = [f for f in failures if " status = " in f or " = missing " in f]
         if broken:
-            print("gate: not updating from runs that did not end ok: " + "; ".join(broken),
-                  file=sys.stderr)
-            sys.exit(1)
+            fail("not updating, these would fail the next gate: " + "; ".join(broken), code=1)
         before = open(args.gate).read()
         after = json.dumps(gate, indent=2) + "\n"
         with open(args.gate, "w") as f:

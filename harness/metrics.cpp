@@ -16,12 +16,6 @@ const double kRecoveryHold_s = 0.1;
 const double kBaselineWindow_s = 0.5;
 const double kRecoveryFloor_mm = 10.0;
 
-// Cycle i runs at t = i dt; the first cycle at or after t (a tolerance so
-// that 2.0 s is cycle 2000 despite rounding in 0.001).
-size_t cycleAt(double t, double dt) {
-  return static_cast<size_t>(std::max(0.0, std::ceil(t / dt - 1e-9)));
-}
-
 double mean(const std::vector<double>& v) {
   return v.empty() ? kNaN : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
 }

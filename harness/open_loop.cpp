@@ -60,7 +60,7 @@ nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& s
                      {"status", toString(SolveStatus::Diverged)},
                      {"divergence", e.what()},
                      {"elapsed_us", 0},
-                     {"params", sc.params},
+                     {"params", makeSolver(name, sc.params)->parameters()},
                      {"budget", budget_json}};
         continue;
       }

@@ -67,6 +67,14 @@ TEST(Config, ErrorsNameTheKeyPath) {
             "disturbance.pushes[0].force_n: must be an array of 3 numbers (got [1,2])");
 }
 
+TEST(Config, TheScoredWindowMustHoldACycleAsTheMetricsCountThem) {
+  // One cycle (t = 2.000 s), though 2.001 - 2.0 < 0.001 in doubles.
+  EXPECT_NO_THROW(parseConfig({{"task", {{"score_from_s", 2.0}, {"score_to_s", 2.001}}}}, ""));
+  // 2001 cycles, the last at 2.000 s: a window from 2.0001 s holds none.
+  EXPECT_THROW(parseConfig({{"duration_s", 2.0014}, {"task", {{"score_from_s", 2.0001}}}}, ""),
+               InputError);
+}
+
 TEST(Config, OverridesTakeJsonOrBareStrings) {
   nlohmann::json doc = {{"solver", {{"name", "agd"}}}};
   EXPECT_EQ(applyOverride(doc, "solver.name=ddp"), "solver.name");
