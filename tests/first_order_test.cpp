@@ -198,7 +198,10 @@ TEST(FirstOrder, GdAndNesterovAreAsSlowAsTheOcpsCurvaturePredicts) {
   // gd, and at best by (1 - sqrt(alpha lambda))^2 under momentum tuned for
   // lambda. The light wrist sets the largest lambda (and so the stable alpha),
   // while most of the gap sits where lambda is ~1e6 times smaller, so neither
-  // can get there: this test checks that model against the solvers.
+  // can get there: this test checks that model against the solvers. (Rotor
+  // inertia, which iiwa14.md does not give, would change that: with an
+  // armature of 0.1 kg m^2 on every joint, alpha = 16 takes gd to 0.94 % and
+  // nesterov to 2e-9 % in 2000 iterations, measured.)
   Ocp ocp = test::paperOcp();
   Trajectory optimum = test::gravityGuess(ocp);
   const SolveResult ddp = makeSolver("ddp")->solve(ocp, optimum, Budget{30, 0, 1e-8});
