@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "harness_support.h"
 #include "solvers/registry.h"
 
 namespace mpc {
@@ -17,7 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kCircle = std::string(MPC_SOURCE_DIR) + "/configs/circle.json";
+using test::kCircle;
 
 struct Outcome {
   int code;

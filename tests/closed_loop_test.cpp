@@ -1,25 +1,13 @@
 #include <gtest/gtest.h>
 
-#include <cmath>
-
 #include "harness/closed_loop.h"
-#include "harness/config.h"
-#include "harness/metrics.h"
-#include "harness/scenario.h"
-#include "solvers/registry.h"
+#include "harness_support.h"
 
 namespace mpc {
 namespace {
 
-const std::string kCircle = std::string(MPC_SOURCE_DIR) + "/configs/circle.json";
-const std::string kDisturbance = std::string(MPC_SOURCE_DIR) + "/configs/disturbance.json";
-
-// The circle config cut to a short run that still covers the circle's start
-// at 2 s (AGD takes ~0.1 ms per cycle; the whole file stays within seconds).
-Config shortCircle(double duration_s, std::vector<std::string> overrides = {}) {
-  overrides.insert(overrides.begin(), "duration_s=" + std::to_string(duration_s));
-  return loadConfig(kCircle, overrides);
-}
+using test::kDisturbance;
+using test::shortCircle;
 
 // What differs between two runs of one config by timing alone (configs/README.md).
 nlohmann::json withoutTiming(nlohmann::json m) {
@@ -29,115 +17,6 @@ nlohmann::json withoutTiming(nlohmann::json m) {
   m["warmup"].erase("elapsed_us");
   m["budget"].erase("calibration");
   return m;
-}
-
-TEST(Config, CircleJsonSpellsOutTheDefaults) {
-  const nlohmann::json defaults = toJson(parseConfig(nlohmann::json::object(), ""));
-  EXPECT_EQ(toJson(loadConfig(kCircle)), defaults);
-  nlohmann::json disturbance_defaults =
-      toJson(parseConfig(nlohmann::json{{"scenario", "disturbance"}}, ""));
-  EXPECT_EQ(toJson(loadConfig(kDisturbance)), disturbance_defaults);
-  EXPECT_EQ(disturbance_defaults["disturbance"]["pushes"].size(), 4u);
-}
-
-TEST(Config, ResolvedConfigParsesBackToItself) {
-  const nlohmann::json resolved =
-      toJson(loadConfig(kDisturbance, {"solver.budget.mode=wall_clock", "ocp.horizon=7"}));
-  EXPECT_EQ(toJson(parseConfig(resolved, "/elsewhere")), resolved);
-  EXPECT_EQ(resolved["solver"]["params"], makeSolver("agd")->parameters());
-}
-
-TEST(Config, ErrorsNameTheKeyPath) {
-  auto message = [](const nlohmann::json& doc) {
-    try {
-      parseConfig(doc, "");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
-  EXPECT_EQ(message({{"ocp", {{"weights", {{"ee_trackin", 1}}}}}}),
-            "ocp.weights.ee_trackin: unknown key");
-  EXPECT_EQ(message({{"ocp", {{"dt_s", -1}}}}), "ocp.dt_s: must be in (0, 1] (got -1)");
-  EXPECT_EQ(message({{"disturbance", {{"pushes", {{{"start_s", 1}}}}}}}),
-            "disturbance.pushes: scenario 'circle' has no pushes (use scenario 'disturbance')");
-  EXPECT_EQ(message({{"scenario", "disturbance"},
-                     {"duration_s", 3},
-                     {"disturbance", {{"pushes", {{{"start_s", 1}, {"force_n", {1, 2}}}}}}}}),
-            "disturbance.pushes[0].force_n: must be an array of 3 numbers (got [1,2])");
-}
-
-TEST(Config, TheScoredWindowMustHoldACycleAsTheMetricsCountThem) {
-  // One cycle (t = 2.000 s), though 2.001 - 2.0 < 0.001 in doubles.
-  EXPECT_NO_THROW(parseConfig({{"task", {{"score_from_s", 2.0}, {"score_to_s", 2.001}}}}, ""));
-  // 2001 cycles, the last at 2.000 s: a window from 2.0001 s holds none.
-  EXPECT_THROW(parseConfig({{"duration_s", 2.0014}, {"task", {{"score_from_s", 2.0001}}}}, ""),
-               InputError);
-}
-
-TEST(Config, OverridesTakeJsonOrBareStrings) {
-  nlohmann::json doc = {{"solver", {{"name", "agd"}}}};
-  EXPECT_EQ(applyOverride(doc, "solver.name=ddp"), "solver.name");
-  EXPECT_EQ(doc["solver"]["name"], "ddp");
-  applyOverride(doc, "solver.name=\"gd\"");
-  EXPECT_EQ(doc["solver"]["name"], "gd");
-  applyOverride(doc, "task.center_m=[0.5,0,0.3]");
-  EXPECT_EQ(doc["task"]["center_m"], nlohmann::json({0.5, 0, 0.3}));
-  applyOverride(doc, "solver.budget.iterations=4");
-  EXPECT_TRUE(doc["solver"]["budget"]["iterations"].is_number_integer());
-  EXPECT_THROW(applyOverride(doc, "solver.name.x=1"), InputError);
-  EXPECT_THROW(applyOverride(doc, "solver..name=1"), InputError);
-}
-
-TEST(Scenario, TargetIsInactiveBeforeTheStartThenOnTheCircle) {
-  const TaskConfig task;
-  EXPECT_FALSE(targetAt(task, 1.999).active);
-  EXPECT_EQ(targetAt(task, 1.999).p, task.center_m);
-  const Target quarter = targetAt(task, task.start_s + M_PI / 2 / task.omega_rad_s);
-  EXPECT_TRUE(quarter.active);
-  EXPECT_LT((quarter.p - (task.center_m + Eigen::Vector3d(0, 0.15, 0.15))).norm(), 1e-12);
-}
-
-// Synthetic cycles at 1 ms: the end-effector at x = deviation_mm(i) / 1000,
-// the reference at the origin, the target at the origin too.
-std::vector<CycleRecord> cyclesWithDeviation(size_t n, double (*deviation_mm)(size_t)) {
-  std::vector<CycleRecord> cycles(n);
-  for (size_t i = 0; i < n; ++i) {
-    cycles[i].t_s = i * 1e-3;
-    cycles[i].target_m.setZero();
-    cycles[i].ee_m = Eigen::Vector3d(deviation_mm(i) / 1000, 0, 0);
-    cycles[i].tracking_error_mm = deviation_mm(i);
-    cycles[i].force_n.setZero();
-  }
-  return cycles;
-}
-
-TEST(Metrics, PercentilesAreNearestRankOverTheScoredWindow) {
-  const Config config = shortCircle(0.2, {"task.score_from_s=0.1"});
-  // Cycles 100..199 are scored, with errors 1..100 mm.
-  const auto cycles = cyclesWithDeviation(200, [](size_t i) { return i < 100 ? 1e3 : i - 99.0; });
-  const nlohmann::json m = cycleMetrics(config, cycles, {}, 1e-3);
-  EXPECT_EQ(m["scored_cycles"], 100);
-  EXPECT_EQ(m["tracking_error_mm"]["p95"], 95.0);
-  EXPECT_EQ(m["tracking_error_mm"]["max"], 100.0);
-  EXPECT_NEAR(m["tracking_error_mm"]["rms"].get<double>(), std::sqrt(101 * 201 / 6.0), 1e-9);
-}
-
-TEST(Metrics, RecoveryNeedsTheDeviationToStayBelowTheThresholdFor100ms) {
-  const Config config =
-      loadConfig(kDisturbance, {"duration_s=3", "task.score_from_s=0",
-                                "disturbance.pushes=[{\"start_s\": 1, \"duration_s\": 0.5}]"});
-  // 50 mm from the push until 1.7 s, then 5 mm but for a 20 mm blip at 1.75 s.
-  const auto run = cyclesWithDeviation(3000, [](size_t i) {
-    return i == 1750 ? 20.0 : i >= 1000 && i < 1700 ? 50.0 : 5.0;
-  });
-  const auto reference = cyclesWithDeviation(3000, [](size_t) { return 0.0; });
-  const nlohmann::json push = cycleMetrics(config, run, reference, 1e-3)["pushes"].at(0);
-  EXPECT_EQ(push["peak_deviation_mm"], 50.0);
-  EXPECT_DOUBLE_EQ(push["deviation_before_mm"].get<double>(), 5.0);
-  EXPECT_EQ(push["recovery_threshold_mm"], 10.0);
-  // From the push's end (1.5 s) to 1.751 s, the start of the first 100 ms below 10 mm.
-  EXPECT_NEAR(push["recovery_time_s"].get<double>(), 0.251, 1e-12);
 }
 
 TEST(ClosedLoop, IterationBudgetRunsAreDeterministic) {

@@ -1,0 +1,72 @@
+#include <gtest/gtest.h>
+
+#include "harness/config.h"
+#include "harness_support.h"
+#include "solvers/registry.h"
+
+namespace mpc {
+namespace {
+
+using test::kCircle;
+using test::kDisturbance;
+
+TEST(Config, CircleJsonSpellsOutTheDefaults) {
+  const nlohmann::json defaults = toJson(parseConfig(nlohmann::json::object(), ""));
+  EXPECT_EQ(toJson(loadConfig(kCircle)), defaults);
+  nlohmann::json disturbance_defaults =
+      toJson(parseConfig(nlohmann::json{{"scenario", "disturbance"}}, ""));
+  EXPECT_EQ(toJson(loadConfig(kDisturbance)), disturbance_defaults);
+  EXPECT_EQ(disturbance_defaults["disturbance"]["pushes"].size(), 4u);
+}
+
+TEST(Config, ResolvedConfigParsesBackToItself) {
+  const nlohmann::json resolved =
+      toJson(loadConfig(kDisturbance, {"solver.budget.mode=wall_clock", "ocp.horizon=7"}));
+  EXPECT_EQ(toJson(parseConfig(resolved, "/elsewhere")), resolved);
+  EXPECT_EQ(resolved["solver"]["params"], makeSolver("agd")->parameters());
+}
+
+TEST(Config, ErrorsNameTheKeyPath) {
+  auto message = [](const nlohmann::json& doc) {
+    try {
+      parseConfig(doc, "");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message({{"ocp", {{"weights", {{"ee_trackin", 1}}}}}}),
+            "ocp.weights.ee_trackin: unknown key");
+  EXPECT_EQ(message({{"ocp", {{"dt_s", -1}}}}), "ocp.dt_s: must be in (0, 1] (got -1)");
+  EXPECT_EQ(message({{"disturbance", {{"pushes", {{{"start_s", 1}}}}}}}),
+            "disturbance.pushes: scenario 'circle' has no pushes (use scenario 'disturbance')");
+  EXPECT_EQ(message({{"scenario", "disturbance"},
+                     {"duration_s", 3},
+                     {"disturbance", {{"pushes", {{{"start_s", 1}, {"force_n", {1, 2}}}}}}}}),
+            "disturbance.pushes[0].force_n: must be an array of 3 numbers (got [1,2])");
+}
+
+TEST(Config, TheScoredWindowMustHoldACycleAsTheMetricsCountThem) {
+  // One cycle (t = 2.000 s), though 2.001 - 2.0 < 0.001 in doubles.
+  EXPECT_NO_THROW(parseConfig({{"task", {{"score_from_s", 2.0}, {"score_to_s", 2.001}}}}, ""));
+  // 2001 cycles, the last at 2.000 s: a window from 2.0001 s holds none.
+  EXPECT_THROW(parseConfig({{"duration_s", 2.0014}, {"task", {{"score_from_s", 2.0001}}}}, ""),
+               InputError);
+}
+
+TEST(Config, OverridesTakeJsonOrBareStrings) {
+  nlohmann::json doc = {{"solver", {{"name", "agd"}}}};
+  EXPECT_EQ(applyOverride(doc, "solver.name=ddp"), "solver.name");
+  EXPECT_EQ(doc["solver"]["name"], "ddp");
+  applyOverride(doc, "solver.name=\"gd\"");
+  EXPECT_EQ(doc["solver"]["name"], "gd");
+  applyOverride(doc, "task.center_m=[0.5,0,0.3]");
+  EXPECT_EQ(doc["task"]["center_m"], nlohmann::json({0.5, 0, 0.3}));
+  applyOverride(doc, "solver.budget.iterations=4");
+  EXPECT_TRUE(doc["solver"]["budget"]["iterations"].is_number_integer());
+  EXPECT_THROW(applyOverride(doc, "solver.name.x=1"), InputError);
+  EXPECT_THROW(applyOverride(doc, "solver..name=1"), InputError);
+}
+
+}  // namespace
+}  // namespace mpc

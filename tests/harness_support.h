@@ -1,0 +1,21 @@
+// The harness's configs as its tests use them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "harness/config.h"
+
+namespace mpc::test {
+
+inline const std::string kCircle = std::string(MPC_SOURCE_DIR) + "/configs/circle.json";
+inline const std::string kDisturbance = std::string(MPC_SOURCE_DIR) + "/configs/disturbance.json";
+
+// The circle config cut to a short run that still covers the circle's start
+// at 2 s (AGD takes ~0.1 ms per cycle; a test file stays within seconds).
+inline Config shortCircle(double duration_s, std::vector<std::string> overrides = {}) {
+  overrides.insert(overrides.begin(), "duration_s=" + std::to_string(duration_s));
+  return loadConfig(kCircle, overrides);
+}
+
+}  // namespace mpc::test
