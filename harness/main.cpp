@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
+#include <sstream>
 
 #include "harness/commands.h"
 #include "harness/config.h"
@@ -22,8 +23,8 @@ int error(const std::string& what, int code) {
 int main(int argc, char** argv) {
   CLI::App app{"Closed-loop MPC benchmark: AGD, DDP and friends on a torque-controlled arm."};
   app.require_subcommand(1);
-  std::string config, out;
-  std::vector<std::string> overrides, solvers;
+  std::string config, out, solver_list;
+  std::vector<std::string> overrides;
   auto common = [&](CLI::App* sub) {
     sub->add_option("config", config, "scenario config (JSON), e.g. configs/circle.json")
         ->required();
@@ -38,8 +39,9 @@ int main(int argc, char** argv) {
   CLI::App* solve =
       app.add_subcommand("solve", "one OCP solve per solver from the same initial guess");
   common(solve);
-  solve->add_option("--solvers", solvers, "comma-separated solver names (default: all)")
-      ->delimiter(',');
+  // Split here, not by CLI11, whose delimiter lets `--solvers ,` swallow the
+  // next option as a value.
+  solve->add_option("--solvers", solver_list, "comma-separated solver names (default: all)");
   solve->add_option("--out", out, "output file (default results/latest/<config stem>-solve.json)");
   CLI::App* list = app.add_subcommand("list", "list solvers, scenarios and dynamics providers");
 
@@ -62,6 +64,11 @@ int main(int argc, char** argv) {
       const mpc::RunOutput result = mpc::runCommand(config, overrides, out, true);
       std::cout << mpc::runSummary(result) << "\n";
     } else if (*solve) {
+      std::vector<std::string> solvers;
+      if (solve->count("--solvers") > 0) {
+        std::stringstream list(solver_list + ",");  // "a," is "a" and ""
+        for (std::string name; std::getline(list, name, ',');) solvers.push_back(name);
+      }
       std::cout << mpc::solveCommand(config, solvers, overrides, out) << "\n";
     } else {
       std::cout << mpc::listText();

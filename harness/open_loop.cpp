@@ -24,6 +24,7 @@ OpenLoopProblem openLoopProblem(const Config& c) {
 nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& solvers) {
   const auto names = solverNames();
   for (size_t i = 0; i < solvers.size(); ++i) {
+    if (solvers[i].empty()) throw InputError("--solvers: the list has an empty name");
     if (std::find(names.begin(), names.end(), solvers[i]) == names.end()) {
       std::string valid;
       for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;

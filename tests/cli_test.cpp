@@ -252,6 +252,8 @@ TEST_F(Cli, CommandLineErrorsAreOneLineExitingTwo) {
        "mpcbench: The following argument was not expected: --bogus (see mpcbench --help)\n"},
       {"run configs/circle.json --out ''",
        "mpcbench: --out: must name a file (got an empty path)\n"},
+      {"solve configs/circle.json --solvers , --out /tmp/never-written.json",
+       "mpcbench: --solvers: the list has an empty name\n"},
   };
   for (const auto& [args, message] : cases) {
     const Outcome r = mpcbench(args);
