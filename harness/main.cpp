@@ -23,8 +23,8 @@ int error(const std::string& what, int code) {
 int main(int argc, char** argv) {
   CLI::App app{"Closed-loop MPC benchmark: AGD, DDP and friends on a torque-controlled arm."};
   app.require_subcommand(1);
-  std::string config, out, solver_list;
-  std::vector<std::string> overrides;
+  std::string config, out;
+  std::vector<std::string> overrides, solver_lists;
   auto common = [&](CLI::App* sub) {
     sub->add_option("config", config, "scenario config (JSON), e.g. configs/circle.json")
         ->required();
@@ -41,7 +41,10 @@ int main(int argc, char** argv) {
   common(solve);
   // Split here, not by CLI11, whose delimiter lets `--solvers ,` swallow the
   // next option as a value.
-  solve->add_option("--solvers", solver_list, "comma-separated solver names (default: all)");
+  solve
+      ->add_option("--solvers", solver_lists,
+                   "comma-separated solver names (default: all; repeatable)")
+      ->allow_extra_args(false);
   solve->add_option("--out", out, "output file (default results/latest/<config stem>-solve.json)");
   CLI::App* list = app.add_subcommand("list", "list solvers, scenarios and dynamics providers");
 
@@ -65,9 +68,11 @@ int main(int argc, char** argv) {
       std::cout << mpc::runSummary(result) << "\n";
     } else if (*solve) {
       std::vector<std::string> solvers;
-      if (solve->count("--solvers") > 0) {
-        std::stringstream list(solver_list + ",");  // "a," is "a" and ""
-        for (std::string name; std::getline(list, name, ',');) solvers.push_back(name);
+      for (const std::string& list : solver_lists) {
+        if (!list.empty() && list[0] == '-')  // CLI11 took the next option as the value
+          return error("--solvers: needs a list of solver names (got '" + list + "')", 2);
+        std::stringstream names(list + ",");  // "a," is "a" and ""
+        for (std::string name; std::getline(names, name, ',');) solvers.push_back(name);
       }
       std::cout << mpc::solveCommand(config, solvers, overrides, out) << "\n";
     } else {

@@ -1,15 +1,42 @@
 #include "harness/output.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 
 #include "harness/config.h"
 
 namespace mpc {
+
+namespace {
+// A temporary beside path, this process's own: created exclusively and never
+// through a link, so neither a link at the name nor a concurrent run with the
+// same --out can redirect or remove what this one writes.
+std::string temporaryFor(const std::string& path) {
+  return path + ".tmp." + std::to_string(getpid());
+}
+
+// Writes content to a new file at tmp; returns "" or why it failed (the
+// file, if it was created, removed again).
+std::string writeNew(const std::string& tmp, const std::string& content) {
+  const int fd = open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0) return std::strerror(errno);
+  std::string why;
+  for (size_t done = 0; done < content.size() && why.empty();) {
+    const ssize_t n = write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno != EINTR) why = std::strerror(errno);
+    if (n > 0) done += static_cast<size_t>(n);
+  }
+  if (close(fd) != 0 && why.empty()) why = std::strerror(errno);
+  if (!why.empty()) unlink(tmp.c_str());
+  return why;
+}
+}  // namespace
 
 void writeFilesAtomically(const std::vector<OutputFile>& files) {
   namespace fs = std::filesystem;
@@ -17,7 +44,7 @@ void writeFilesAtomically(const std::vector<OutputFile>& files) {
   size_t written = 0, renamed = 0;
   const auto undo = [&] {
     for (size_t i = 0; i < written; ++i)
-      fs::remove(i < renamed ? files[i].path : files[i].path + ".tmp", ec);
+      fs::remove(i < renamed ? files[i].path : temporaryFor(files[i].path), ec);
   };
   const auto failed = [&](const std::string& path, const std::string& why) {
     undo();
@@ -28,19 +55,11 @@ void writeFilesAtomically(const std::vector<OutputFile>& files) {
     const fs::path target(f.path);
     if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
     if (ec) failed(f.path, "cannot create its directory: " + ec.message());
-    const std::string tmp = f.path + ".tmp";
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out.is_open()) failed(f.path, std::strerror(errno));
-    out << f.content;
-    out.close();
-    if (!out) {
-      const std::string why = std::strerror(errno);
-      fs::remove(tmp, ec);
-      failed(f.path, why);
-    }
+    const std::string why = writeNew(temporaryFor(f.path), f.content);
+    if (!why.empty()) failed(f.path, why);
   }
   for (; renamed < files.size(); ++renamed) {
-    fs::rename(files[renamed].path + ".tmp", files[renamed].path, ec);
+    fs::rename(temporaryFor(files[renamed].path), files[renamed].path, ec);
     if (ec) failed(files[renamed].path, ec.message());
   }
 }

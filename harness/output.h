@@ -12,8 +12,9 @@ struct OutputFile {
   std::string path, content;
 };
 
-// Writes each file's content to path + ".tmp", then renames them over their
-// paths in order, so no reader (or crashed run) ever sees half a file. Creates
+// Writes each file's content to a new temporary beside it (path + ".tmp." +
+// the process id), then renames them over their paths in order, so no reader
+// (or crashed run) ever sees half a file. Creates
 // missing parent directories. On a failure it removes what it wrote (its
 // .tmp files, and the files it had renamed into place, so a file one of
 // those replaced is gone too) and leaves the paths it had not reached as they

@@ -123,7 +123,7 @@ TEST_F(Cli, SetOverridesReachTheRunAndItsFiles) {
   const std::string csv = slurp(dir_ / "run.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 201);
   EXPECT_EQ(csv.rfind("t_s,target_x_m,", 0), 0u);
-  EXPECT_FALSE(fs::exists(dir_ / "run.json.tmp"));
+  EXPECT_FALSE(test::holdsATemporary(dir_));
 }
 
 TEST_F(Cli, UnknownSetKeyIsAnErrorNamingIt) {
@@ -184,7 +184,7 @@ TEST_F(Cli, BadInputExitsTwoNamingFileAndKeyAndWritesNothing) {
     EXPECT_EQ(r.err.rfind("mpcbench: " + config.string() + ": ", 0), 0u) << r.err;
     EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_FALSE(fs::exists(out) || fs::exists(out.string() + ".tmp") ||
+    EXPECT_FALSE(fs::exists(out) || test::holdsATemporary(dir_) ||
                  fs::exists(dir_ / (c.name + "_out.csv")))
         << c.name;
   }
@@ -245,21 +245,33 @@ TEST_F(Cli, DefaultOutputIsResultsLatestUnderTheWorkingDirectory) {
 }
 
 TEST_F(Cli, CommandLineErrorsAreOneLineExitingTwo) {
-  const std::vector<std::pair<std::string, std::string>> cases = {
+  std::vector<std::pair<std::string, std::string>> cases = {
       {"frobnicate", "mpcbench: unknown command 'frobnicate' (valid: run, solve, list)\n"},
       {"run", "mpcbench: config is required (see mpcbench --help)\n"},
       {"run configs/circle.json --bogus",
        "mpcbench: The following argument was not expected: --bogus (see mpcbench --help)\n"},
       {"run configs/circle.json --out ''",
        "mpcbench: --out: must name a file (got an empty path)\n"},
-      {"solve configs/circle.json --solvers , --out /tmp/never-written.json",
-       "mpcbench: --solvers: the list has an empty name\n"},
+      {"solve configs/circle.json --solvers --out", "mpcbench: --solvers: needs a list of solver "
+                                                   "names (got '--out')\n"},
   };
+  for (const std::string list : {",", "''", "agd,", ",agd", "agd,,ddp"})
+    cases.emplace_back("solve configs/circle.json --solvers " + list,
+                       "mpcbench: --solvers: the list has an empty name\n");
   for (const auto& [args, message] : cases) {
-    const Outcome r = mpcbench(args);
+    const bool has_out = args.find("--out") != std::string::npos;
+    const Outcome r = mpcbench(has_out ? args : args + " --out " + (dir_ / "solve.json").string());
     EXPECT_EQ(r.code, 2) << args;
     EXPECT_EQ(r.err, message) << args;
   }
+  EXPECT_FALSE(fs::exists(dir_ / "solve.json"));
+  // Repeated, the lists add up.
+  const Outcome r = mpcbench("solve configs/circle.json --solvers agd --solvers gd "
+                             "--set solver.budget.iterations=1 --out " +
+                             (dir_ / "two.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto two = nlohmann::json::parse(slurp(dir_ / "two.json"));
+  EXPECT_TRUE(two.contains("agd") && two.contains("gd") && !two.contains("ddp"));
 }
 
 TEST_F(Cli, AnOutputPathThatIsNotARegularFileIsRefusedBeforeTheRun) {
@@ -278,19 +290,24 @@ TEST_F(Cli, AnOutputPathThatIsNotARegularFileIsRefusedBeforeTheRun) {
   EXPECT_FALSE(fs::exists(dir_ / "link.csv") || fs::exists(dir_ / "a_directory.csv"));
 }
 
-TEST_F(Cli, AFailedWriteLeavesNeitherFileOfTheRun) {
-  // The metrics file cannot be written: its .tmp name is a directory. (The
-  // rename's undo is tested in output_test.cpp.)
-  fs::create_directories(dir_ / "run.json.tmp");
+TEST_F(Cli, AnOutputThatCannotBeWrittenIsExitOneNamingIt) {
+  // Its directory cannot be made: a file holds that name. (How a failed
+  // write undoes the other files is tested in output_test.cpp.)
+  std::ofstream(dir_ / "taken") << "a file";
+  const fs::path out = dir_ / "taken" / "run.json";
   const Outcome r = mpcbench(
-      "run configs/circle.json --set duration_s=0.05 "
-      "--set task.score_from_s=0 --out " +
-      (dir_ / "run.json").string());
+      "run configs/circle.json --set duration_s=0.05 --set task.score_from_s=0 --out " +
+      out.string());
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("run.json: cannot be written: "), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(dir_ / "run.json") || fs::exists(dir_ / "run.csv") ||
-               fs::exists(dir_ / "run.csv.tmp"));
-  EXPECT_TRUE(fs::is_directory(dir_ / "run.json.tmp"));
+  const std::string error = r.err.substr(r.err.find("mpcbench: "));
+  EXPECT_EQ(error.rfind("mpcbench: " + (dir_ / "taken" / "run.csv").string() +
+                            ": cannot be written: cannot create its directory: ",
+                        0),
+            0u)
+      << r.err;
+  EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(slurp(dir_ / "taken"), "a file");
+  EXPECT_FALSE(test::holdsATemporary(dir_));
 }
 
 TEST_F(Cli, AMujocoErrorDuringTheRunIsOneLineNamingTheModel) {

@@ -1,6 +1,7 @@
 // The harness's configs as its tests use them.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,13 @@ inline const std::string kDisturbance = std::string(MPC_SOURCE_DIR) + "/configs/
 inline Config shortCircle(double duration_s, std::vector<std::string> overrides = {}) {
   overrides.insert(overrides.begin(), "duration_s=" + std::to_string(duration_s));
   return loadConfig(kCircle, overrides);
+}
+
+// Whether dir holds a result file's temporary (see writeFilesAtomically).
+inline bool holdsATemporary(const std::filesystem::path& dir) {
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.path().filename().string().find(".tmp.") != std::string::npos) return true;
+  return false;
 }
 
 }  // namespace mpc::test

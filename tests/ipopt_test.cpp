@@ -186,23 +186,43 @@ TEST(Ipopt, AZeroToleranceRunPastConvergenceReportsNoFalseKktError) {
   EXPECT_NEAR(result.cost, result.trace[10].cost, 1e-12);
 }
 
-// Dynamics whose derivatives fail as MuJoCo's would on a stack overflow.
-class FailingDerivatives : public mpc::AnalyticDynamics {
+// Dynamics that fail as MuJoCo's would on a stack overflow, after a number
+// of good calls to calc (values) or calcDiff (derivatives).
+class FailingDynamics : public mpc::AnalyticDynamics {
  public:
-  using mpc::AnalyticDynamics::AnalyticDynamics;
-  void calcDiff(mpc::DynamicsData&, const mpc::VecRef&, const mpc::VecRef&,
-                double) const override {
-    throw mpc::MujocoError("Stack overflow");
+  FailingDynamics(std::shared_ptr<const mpc::ArmModel> model, int good_calcs, int good_diffs)
+      : AnalyticDynamics(std::move(model)), calcs_left_(good_calcs), diffs_left_(good_diffs) {}
+  void calc(mpc::DynamicsData& d, const mpc::VecRef& x, const mpc::VecRef& u,
+            double dt) const override {
+    if (calcs_left_-- <= 0) throw mpc::MujocoError("Stack overflow");
+    AnalyticDynamics::calc(d, x, u, dt);
   }
+  void calcDiff(mpc::DynamicsData& d, const mpc::VecRef& x, const mpc::VecRef& u,
+                double dt) const override {
+    if (diffs_left_-- <= 0) throw mpc::MujocoError("Stack overflow");
+    AnalyticDynamics::calcDiff(d, x, u, dt);
+  }
+
+ private:
+  mutable int calcs_left_, diffs_left_;
 };
 
 TEST(Ipopt, AnExceptionFromTheOcpReachesTheCallerInsteadOfAFailedSolve) {
-  // Ipopt itself would catch it and report a plain failure.
-  mpc::OcpSettings settings;
-  mpc::Ocp ocp(std::make_shared<FailingDerivatives>(mpc::test::arm()), settings);
-  auto trajectory = gravityGuess(ocp);
+  // Ipopt itself would catch it and report a plain failure. The warm start's
+  // rollout takes 5 calcs; every later one is Ipopt's, at its starting point
+  // or in its line searches.
+  const int many = 1000000;
   auto solver = mpc::makeSolver("ipopt");
-  EXPECT_THROW(solver->solve(ocp, trajectory, budget(10, 1e-8)), mpc::MujocoError);
+  for (const auto& [good_calcs, good_diffs] :
+       std::vector<std::pair<int, int>>{{many, 0}, {many, 12}, {5, many}, {23, many}}) {
+    mpc::Ocp ocp(std::make_shared<FailingDynamics>(mpc::test::arm(), good_calcs, good_diffs),
+                 mpc::OcpSettings{});
+    for (int k = 0; k <= ocp.horizon(); ++k)
+      ocp.setTarget(k, mpc::test::circleTarget(2.5 + k * 0.04));
+    auto trajectory = gravityGuess(ocp);
+    EXPECT_THROW(solver->solve(ocp, trajectory, budget(50, 1e-8)), mpc::MujocoError)
+        << good_calcs << " calcs, " << good_diffs << " calcDiffs";
+  }
   // The solver is fine afterwards.
   auto good = circleOcp();
   auto t = gravityGuess(good);

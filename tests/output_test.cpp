@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "harness/output.h"
+#include "harness_support.h"
 
 namespace mpc {
 namespace {
@@ -34,7 +35,7 @@ TEST_F(Output, WritesEveryFileWholeAndLeavesNoTemporary) {
   writeFilesAtomically({{path("sub/a.csv"), "a"}, {path("sub/b.json"), "b"}});
   EXPECT_EQ(read(path("sub/a.csv")), "a");
   EXPECT_EQ(read(path("sub/b.json")), "b");
-  EXPECT_FALSE(fs::exists(path("sub/a.csv.tmp")) || fs::exists(path("sub/b.json.tmp")));
+  EXPECT_FALSE(test::holdsATemporary(dir_ / "sub"));
 }
 
 TEST_F(Output, AFailedRenameRemovesWhatTheCallWroteAndNothingElse) {
@@ -50,17 +51,27 @@ TEST_F(Output, AFailedRenameRemovesWhatTheCallWroteAndNothingElse) {
   }
   EXPECT_FALSE(fs::exists(path("a.csv")));  // renamed into place, then removed
   EXPECT_TRUE(fs::is_directory(path("b.json/inside")));
-  EXPECT_FALSE(fs::exists(path("a.csv.tmp")) || fs::exists(path("b.json.tmp")));
+  EXPECT_FALSE(test::holdsATemporary(dir_));
 }
 
-TEST_F(Output, AFailedWriteLeavesTheOtherPathsAsTheyWere) {
-  std::ofstream(path("b.json")) << "old";
-  fs::create_directories(path("a.csv.tmp"));  // not ours: it must survive
-  EXPECT_THROW(writeFilesAtomically({{path("a.csv"), "a"}, {path("b.json"), "b"}}),
+TEST_F(Output, AFailedWriteOfALaterFileLeavesTheEarlierPathsAsTheyWere) {
+  std::ofstream(path("a.csv")) << "old";
+  std::ofstream(path("taken")) << "a file";  // b.json's directory cannot be made
+  EXPECT_THROW(writeFilesAtomically({{path("a.csv"), "new"}, {path("taken/b.json"), "b"}}),
                std::runtime_error);
-  EXPECT_TRUE(fs::is_directory(path("a.csv.tmp")));
-  EXPECT_EQ(read(path("b.json")), "old");
-  EXPECT_FALSE(fs::exists(path("a.csv")) || fs::exists(path("b.json.tmp")));
+  EXPECT_EQ(read(path("a.csv")), "old");
+  EXPECT_EQ(read(path("taken")), "a file");
+  EXPECT_FALSE(test::holdsATemporary(dir_));
+}
+
+TEST_F(Output, ALinkAtTheTemporarysNameIsNeverWrittenThrough) {
+  std::ofstream(path("victim")) << "untouched";
+  const std::string temporary = path("a.json") + ".tmp." + std::to_string(getpid());
+  fs::create_symlink(path("victim"), temporary);
+  EXPECT_THROW(writeFilesAtomically({{path("a.json"), "new"}}), std::runtime_error);
+  EXPECT_EQ(read(path("victim")), "untouched");
+  EXPECT_TRUE(fs::is_symlink(temporary));
+  EXPECT_FALSE(fs::exists(path("a.json")));
 }
 
 TEST_F(Output, OnlyAbsentPathsAndRegularFilesAreOutputPaths) {
