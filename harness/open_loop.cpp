@@ -1,6 +1,7 @@
 #include "harness/open_loop.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "harness/build_info.h"
 #include "harness/calibration.h"
@@ -48,29 +49,28 @@ nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& s
     Budget budget{b.iterations, b.mode == BudgetMode::WallClock ? b.wall_us : 0, b.tolerance};
     nlohmann::json budget_json = {{"mode", toString(b.mode)}, {"tolerance", b.tolerance}};
     if (b.mode != BudgetMode::Iterations) budget_json["wall_us"] = b.wall_us;
+    std::string divergence;
     if (b.mode == BudgetMode::EqualCompute) {
       try {
         const Calibration calibration = calibrateIterations(sc, ocp, guess, b.wall_us);
         budget.iterations = calibration.iterations;
         budget_json["calibration"] = toJson(calibration);
       } catch (const CalibrationDiverged& e) {
-        out[name] = {{"iterations", nlohmann::json::array()},
-                     {"initial_cost", nullptr},
-                     {"final_cost", nullptr},
-                     {"final_grad_norm", nullptr},
-                     {"status", toString(SolveStatus::Diverged)},
-                     {"divergence", e.what()},
-                     {"elapsed_us", 0},
-                     {"params", makeSolver(name, sc.params)->parameters()},
-                     {"budget", budget_json}};
-        continue;
+        divergence = e.what();
       }
     }
-    budget_json["iterations"] = budget.iterations;
 
     auto solver = makeSolver(name, sc.params);
     Trajectory t = guess;
-    const SolveResult r = solver->solve(ocp, t, budget);
+    // A solver that diverged in its calibration is not solved: no iterations, no costs.
+    SolveResult r;
+    if (divergence.empty()) {
+      budget_json["iterations"] = budget.iterations;
+      r = solver->solve(ocp, t, budget);
+    } else {
+      r.status = SolveStatus::Diverged;
+      r.initial_cost = r.cost = r.grad_norm = std::numeric_limits<double>::quiet_NaN();
+    }
     nlohmann::json iterations = nlohmann::json::array();
     for (const IterationRecord& it : r.trace)
       iterations.push_back({{"cost", finiteOrNull(it.cost)},
@@ -81,6 +81,7 @@ nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& s
         {"final_cost", finiteOrNull(r.cost)}, {"final_grad_norm", finiteOrNull(r.grad_norm)},
         {"status", toString(r.status)},       {"elapsed_us", r.elapsed_us},
         {"params", solver->parameters()},     {"budget", budget_json}};
+    if (!divergence.empty()) out[name]["divergence"] = divergence;
   }
   return out;
 }
