@@ -1,4 +1,5 @@
 """What every figure script shares: reading result files with clear errors, and saving."""
+import argparse
 import gzip
 import json
 import os
@@ -28,6 +29,14 @@ def read_json(path):
         fail(f"{path}: cannot be read ({e.strerror or e})")
     except json.JSONDecodeError as e:
         fail(f"{path}: not valid JSON ({e})")
+
+
+def runs_parser(doc):
+    """The command line of the figures drawn from time series: LABEL=RUN.csv ... --out STEM."""
+    parser = argparse.ArgumentParser(description=doc.split("\n")[0])
+    parser.add_argument("runs", nargs="+", help="LABEL=PATH.csv")
+    parser.add_argument("--out", required=True)
+    return parser
 
 
 def labelled_csvs(specs, columns):

@@ -5,17 +5,13 @@ Usage: ee_position.py LABEL=RUN.csv [...] --out OUT_STEM
 The target is the first run's. A run labelled ipopt (solved to convergence
 every cycle: the ideal reference) is drawn wide and pale, under the others.
 """
-import argparse
-
-from common import SOLVER_COLORS, labelled_csvs, plt, save
+from common import SOLVER_COLORS, labelled_csvs, plt, runs_parser, save
 
 COLUMNS = [f"{kind}_{axis}_m" for kind in ("ee", "target") for axis in "xyz"]
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("runs", nargs="+", help="LABEL=PATH.csv")
-    parser.add_argument("--out", required=True)
+    parser = runs_parser(__doc__)
     args = parser.parse_args()
     runs = labelled_csvs(args.runs, COLUMNS)
 

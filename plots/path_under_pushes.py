@@ -5,9 +5,7 @@ Usage: path_under_pushes.py LABEL=RUN.csv [LABEL=RUN.csv ...] --out OUT_STEM
 The path is drawn thick while a push acts; each push is numbered where it
 starts, and listed (time, force) under the plot, as read from the CSV.
 """
-import argparse
-
-from common import SOLVER_COLORS, fail, labelled_csvs, plt, save
+from common import SOLVER_COLORS, fail, labelled_csvs, plt, runs_parser, save
 
 COLUMNS = [f"{kind}_{axis}_m" for kind in ("ee", "target") for axis in "xyz"] + \
     ["force_x_n", "force_y_n", "force_z_n"]
@@ -29,9 +27,7 @@ def pushes(ts):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("runs", nargs="+", help="LABEL=PATH.csv")
-    parser.add_argument("--out", required=True)
+    parser = runs_parser(__doc__)
     args = parser.parse_args()
     runs = labelled_csvs(args.runs, COLUMNS)
     schedule = pushes(runs[0][1])

@@ -5,17 +5,13 @@ Usage: running_cost.py LABEL=RUN.csv [...] --from 2 --to 17 --out OUT_STEM
 Top: each run's running cost l(x, u) on the measured state and applied
 torque (window mean in the legend). Bottom: each run minus the first one.
 """
-import argparse
-
-from common import SOLVER_COLORS, fail, labelled_csvs, plt, save
+from common import SOLVER_COLORS, fail, labelled_csvs, plt, runs_parser, save
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("runs", nargs="+", help="LABEL=PATH.csv")
+    parser = runs_parser(__doc__)
     parser.add_argument("--from", dest="t_from", type=float, default=2.0)
     parser.add_argument("--to", dest="t_to", type=float, default=17.0)
-    parser.add_argument("--out", required=True)
     args = parser.parse_args()
 
     windows = []
