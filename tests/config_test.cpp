@@ -50,8 +50,15 @@ TEST(Config, TheScoredWindowMustHoldACycleAsTheMetricsCountThem) {
   // One cycle (t = 2.000 s), though 2.001 - 2.0 < 0.001 in doubles.
   EXPECT_NO_THROW(parseConfig({{"task", {{"score_from_s", 2.0}, {"score_to_s", 2.001}}}}, ""));
   // 2001 cycles, the last at 2.000 s: a window from 2.0001 s holds none.
-  EXPECT_THROW(parseConfig({{"duration_s", 2.0014}, {"task", {{"score_from_s", 2.0001}}}}, ""),
-               InputError);
+  try {
+    parseConfig({{"duration_s", 2.0014}, {"task", {{"score_from_s", 2.0001}}}}, "");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("task.score_to_s: the scored window from 2.0001 s holds "
+                                         "no control cycle"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Config, OverridesTakeJsonOrBareStrings) {
