@@ -28,7 +28,8 @@ void routeMujocoMessages() {
 }
 }  // namespace
 
-std::shared_ptr<const ArmModel> ArmModel::load(const std::string& path) {
+std::shared_ptr<const ArmModel> ArmModel::load(const std::string& path,
+                                               const std::string& ee_site) {
   routeMujocoMessages();
   if (!std::ifstream(path).good()) fail(path, "cannot be read");
   std::array<char, 1000> error{};
@@ -57,8 +58,8 @@ std::shared_ptr<const ArmModel> ArmModel::load(const std::string& path) {
   }
   if (m->nv == 0) fail(path, "has no joints");
   if (m->nq != m->nv) fail(path, "nq != nv: only hinge and slide joints are supported");
-  const int site = mj_name2id(m, mjOBJ_SITE, "ee");
-  if (site < 0) fail(path, "no site named 'ee'");
+  const int site = mj_name2id(m, mjOBJ_SITE, ee_site.c_str());
+  if (site < 0) fail(path, "no site named '" + ee_site + "'");
   if (m->nu != m->nv) fail(path, "needs one motor per dof (nu = " + std::to_string(m->nu) +
                                      ", nv = " + std::to_string(m->nv) + ")");
   for (int a = 0; a < m->nu; ++a) {

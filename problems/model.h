@@ -28,8 +28,8 @@ class MujocoError : public std::runtime_error {
 };
 
 // A torque-controlled arm: nq == nv >= 1, one motor with gear 1 per dof in
-// dof order, the end-effector site "ee" and a positive timestep. Immutable
-// after load.
+// dof order, an end-effector site (by name) and a positive timestep.
+// Immutable after load.
 class ArmModel {
  public:
   // Throws std::runtime_error naming the file on a missing/malformed model
@@ -37,8 +37,10 @@ class ArmModel {
   // model that is not a torque-controlled arm. The first load also turns
   // MuJoCo's errors into MujocoError and silences its warnings (which print
   // and append to MUJOCO_LOG.TXT in the working directory) process-wide:
-  // callers read the warning counters in mjData instead.
-  static std::shared_ptr<const ArmModel> load(const std::string& path);
+  // callers read the warning counters in mjData instead. ee_site names the
+  // site the OCP tracks (eeSite()).
+  static std::shared_ptr<const ArmModel> load(const std::string& path,
+                                              const std::string& ee_site = "ee");
 
   const mjModel* mj() const { return model_.get(); }
   const std::string& path() const { return path_; }

@@ -26,11 +26,33 @@ TEST(Model, LoadsReferenceMassesRangesAndTorqueLimits) {
   EXPECT_DOUBLE_EQ(m->body_mass[mj_name2id(m, mjOBJ_BODY, "base")], 5.0);
 }
 
-TEST(Model, EndEffectorSiteIsBeyondTheFlangeOnLink7) {
+TEST(Model, EndEffectorSiteIsTheContactFrameAndToolTipIsBeyondTheFlange) {
   const mjModel* m = test::arm()->mj();
-  const int site = test::arm()->eeSite();
-  EXPECT_EQ(m->site_bodyid[site], mj_name2id(m, mjOBJ_BODY, "link7"));
-  EXPECT_DOUBLE_EQ(m->site_pos[3 * site + 2], 0.09);
+  const int link7 = mj_name2id(m, mjOBJ_BODY, "link7");
+  const int ee = test::arm()->eeSite();
+  EXPECT_EQ(ee, mj_name2id(m, mjOBJ_SITE, "ee"));
+  EXPECT_EQ(m->site_bodyid[ee], link7);
+  EXPECT_DOUBLE_EQ(m->site_pos[3 * ee + 2], 0.04);
+  const int tool_tip = mj_name2id(m, mjOBJ_SITE, "tool_tip");
+  ASSERT_GE(tool_tip, 0);
+  EXPECT_EQ(m->site_bodyid[tool_tip], link7);
+  EXPECT_DOUBLE_EQ(m->site_pos[3 * tool_tip + 2], 0.09);
+}
+
+TEST(Model, EndEffectorSiteIsChosenByName) {
+  const auto arm =
+      ArmModel::load(std::string(MPC_SOURCE_DIR) + "/problems/models/iiwa14.xml", "tool_tip");
+  EXPECT_EQ(arm->eeSite(), mj_name2id(arm->mj(), mjOBJ_SITE, "tool_tip"));
+}
+
+TEST(Model, MissingEndEffectorSiteIsAnErrorNamingIt) {
+  const std::string path = std::string(MPC_SOURCE_DIR) + "/problems/models/iiwa14_authors.xml";
+  try {
+    ArmModel::load(path, "tool_tip");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "model file " + path + ": no site named 'tool_tip'");
+  }
 }
 
 TEST(Model, MissingFileIsAnErrorNamingIt) {

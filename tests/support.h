@@ -15,6 +15,13 @@ inline std::shared_ptr<const ArmModel> arm() {
   return model;
 }
 
+// The arm as the paper's authors modelled it (their lab's URDF).
+inline std::shared_ptr<const ArmModel> authorsArm() {
+  static auto model =
+      ArmModel::load(std::string(MPC_SOURCE_DIR) + "/problems/models/iiwa14_authors.xml");
+  return model;
+}
+
 // The paper's circle: p_des + (0, r sin(w (t - 2)), r (1 - cos(w (t - 2)))) from 2 s on.
 inline Eigen::Vector3d circleTarget(double t) {
   const double s = t - 2.0;

@@ -1,10 +1,12 @@
 <!-- KUKA LBR iiwa 14 R820, written from ../shared/reference/iiwa14.md.
      Primitive geoms only; inertials are the reference's (principal axes aligned
      with the body frames). Joint ranges and torque limits are KUKA's data sheet.
-     The end-effector site "ee" sits 0.045 m beyond the flange along link7's z
-     axis (0.09 m from link7's origin): the tip of a short tool, the paper's
-     tracked "contact" frame. No armature or damping: the reference gives none,
-     and the paper's OCP is free-space rigid-body dynamics. -->
+     The end-effector site "ee" is the paper's tracked "contact" frame, on
+     link7 at (0, 0, 0.04) as in the authors' URDF (iiwa14_authors.xml). The
+     site "tool_tip", 0.045 m beyond the flange (0.09 m from link7's origin),
+     is the point this suite tracked before: load with ee_site = "tool_tip"
+     for that variant. No armature or damping: the reference gives none, and
+     the paper's OCP is free-space rigid-body dynamics. -->
 <mujoco model="iiwa14">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.001" integrator="Euler" gravity="0 0 -9.81"/>
@@ -51,7 +53,8 @@
                     <joint name="joint7" range="-3.05433 3.05433"/>
                     <geom type="cylinder" size="0.04 0.0225" pos="0 0 0.0225"/>
                     <geom size="0.01" fromto="0 0 0.045 0 0 0.09" rgba="0.2 0.2 0.8 1"/>
-                    <site name="ee" pos="0 0 0.09" size="0.01"/>
+                    <site name="ee" pos="0 0 0.04" size="0.01"/>
+                    <site name="tool_tip" pos="0 0 0.09" size="0.01"/>
                   </body>
                 </body>
               </body>
