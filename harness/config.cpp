@@ -15,8 +15,9 @@ namespace mpc {
 namespace {
 
 const double kInf = std::numeric_limits<double>::infinity();
-const char* const kDefaultModel = MPC_SOURCE_DIR "/problems/models/iiwa14.xml";
+const char* const kDefaultModel = MPC_SOURCE_DIR "/problems/models/iiwa14_authors.xml";
 const char* const kBudgetModes[] = {"iterations", "wall_clock", "equal_compute"};
+const char* const kSchedules[] = {"authors", "per_node"};
 
 // Four 1 s pushes of 30 to 40 N in different directions, each 2 s after the
 // previous one has ended so that every recovery is measured on its own.
@@ -90,8 +91,9 @@ std::string resolvePath(const std::string& path, const std::string& base_dir) {
 
 void parseModel(Params& p, const std::string& base_dir, Config& c) {
   c.model = resolvePath(p.string("model", kDefaultModel), base_dir);
+  c.ee_site = p.string("ee_site", c.ee_site);
   try {
-    c.arm = ArmModel::load(c.model);
+    c.arm = ArmModel::load(c.model, c.ee_site);
   } catch (const std::exception& e) {
     fail(p.keyPath("model"), e.what());
   }
@@ -111,10 +113,14 @@ void parseOcp(Params& p, Config& c) {
   Params w = o.object("weights");
   CostWeights& cw = s.weights;
   cw.ee_tracking = w.number("ee_tracking", cw.ee_tracking, 0, kInf);
-  cw.state_reg = w.number("state_reg", cw.state_reg, 0, kInf);
-  cw.torque_reg = w.number("torque_reg", cw.torque_reg, 0, kInf);
   cw.ee_tracking_terminal = w.number("ee_tracking_terminal", cw.ee_tracking_terminal, 0, kInf);
-  cw.state_reg_terminal = w.number("state_reg_terminal", cw.state_reg_terminal, 0, kInf);
+  cw.ee_reaching = w.number("ee_reaching", cw.ee_reaching, 0, kInf);
+  if (w.has("ee_reaching_terminal"))
+    cw.ee_reaching_terminal = w.number("ee_reaching_terminal", 0, 0, kInf);
+  cw.state_reg = w.number("state_reg", cw.state_reg, 0, kInf);
+  if (w.has("state_reg_terminal"))
+    cw.state_reg_terminal = w.number("state_reg_terminal", 0, 0, kInf);
+  cw.torque_reg = w.number("torque_reg", cw.torque_reg, 0, kInf);
   const int nv = c.arm->nv();
   if (nv != 7 && !w.has("state_w"))
     fail(w.keyPath("state_w"), "has no default for a model with nv != 7");
@@ -128,6 +134,7 @@ void parseOcp(Params& p, Config& c) {
       fail(w.keyPath("torque_w") + "[" + std::to_string(i) + "]", "must be >= 0");
   w.finish();
   o.finish();
+  resolveDerivedWeights(s);
 }
 
 void parseInitialQ(Params& p, Config& c) {
@@ -155,8 +162,13 @@ void parseTask(Params& p, Config& c) {
   task.radius_m = t.number("radius_m", task.radius_m, 0, 10);
   task.omega_rad_s = t.number("omega_rad_s", task.omega_rad_s, -1000, 1000);
   task.start_s = t.number("start_s", task.start_s, 0, kInf);
-  task.score_from_s = t.number("score_from_s", task.start_s, 0, kInf);
+  task.score_from_s =
+      t.number("score_from_s", task.start_s < c.duration_s ? task.start_s : 0.0, 0, kInf);
   task.score_to_s = t.number("score_to_s", c.duration_s, 0, kInf);
+  task.schedule = oneOf(t, "schedule", toString(task.schedule), kSchedules, "schedule") ==
+                          std::string("authors")
+                      ? Schedule::Authors
+                      : Schedule::PerNode;
   if (!(task.score_from_s < c.duration_s))
     fail(t.keyPath("score_from_s"),
          "must be < duration_s = " + show(c.duration_s) + " (got " + show(task.score_from_s) + ")");
@@ -252,6 +264,7 @@ void parseSolver(Params& p, Config& c) {
 }  // namespace
 
 const char* toString(BudgetMode mode) { return kBudgetModes[static_cast<int>(mode)]; }
+const char* toString(Schedule schedule) { return kSchedules[static_cast<int>(schedule)]; }
 
 long cycleCount(double duration_s, double timestep_s) {
   return std::lround(duration_s / timestep_s);
@@ -265,6 +278,7 @@ Config parseConfig(const nlohmann::json& doc, const std::string& base_dir) {
   try {
     Params p(doc, "");
     Config c;
+    c.label = p.string("label", c.label);
     c.scenario = oneOf(p, "scenario", c.scenario, kScenarioNames, "scenario");
     c.duration_s = positive(p, "duration_s", c.duration_s, 3600);
     parseModel(p, base_dir, c);
@@ -288,19 +302,23 @@ nlohmann::json toJson(const Config& c) {
     pushes.push_back(
         {{"start_s", p.start_s}, {"duration_s", p.duration_s}, {"force_n", toJson(p.force_n)}});
   const BudgetConfig& b = c.solver.budget;
-  return {{"scenario", c.scenario},
+  return {{"label", c.label},
+          {"scenario", c.scenario},
           {"duration_s", c.duration_s},
           {"model", c.model},
+          {"ee_site", c.ee_site},
           {"provider", c.provider},
           {"ocp",
            {{"horizon", c.ocp.horizon},
             {"dt_s", c.ocp.dt_s},
             {"weights",
              {{"ee_tracking", w.ee_tracking},
-              {"state_reg", w.state_reg},
-              {"torque_reg", w.torque_reg},
               {"ee_tracking_terminal", w.ee_tracking_terminal},
-              {"state_reg_terminal", w.state_reg_terminal},
+              {"ee_reaching", w.ee_reaching},
+              {"ee_reaching_terminal", w.ee_reaching_terminal.value()},
+              {"state_reg", w.state_reg},
+              {"state_reg_terminal", w.state_reg_terminal.value()},
+              {"torque_reg", w.torque_reg},
               {"state_w", toJson(w.state_w)},
               {"torque_w", toJson(w.torque_w)}}}}},
           {"initial_q", toJson(c.initial_q)},
@@ -310,7 +328,8 @@ nlohmann::json toJson(const Config& c) {
             {"omega_rad_s", c.task.omega_rad_s},
             {"start_s", c.task.start_s},
             {"score_from_s", c.task.score_from_s},
-            {"score_to_s", c.task.score_to_s}}},
+            {"score_to_s", c.task.score_to_s},
+            {"schedule", toString(c.task.schedule)}}},
           {"disturbance", {{"body", c.disturbance.body}, {"pushes", pushes}}},
           {"solver",
            {{"name", c.solver.name},

@@ -25,7 +25,16 @@ class InputError : public std::invalid_argument {
 
 const char* const kScenarioNames[] = {"circle", "disturbance"};
 
+// How the nodes get their targets and tracking weights (harness/scenario.h):
+// by the cycle's phase with the terminal node at running node N-1's target
+// (the authors'), or each node by the phase of its own time with the terminal
+// node at t + N dt (this suite before it followed the authors).
+enum class Schedule { Authors, PerNode };
+const char* toString(Schedule schedule);
+
 // The paper's task: p(t) = center + (0, r sin(w s), r (1 - cos(w s))), s = t - start_s.
+// The scored window's defaults are derived: from start_s (or 0 when the run
+// ends before it) to duration_s.
 struct TaskConfig {
   Eigen::Vector3d center_m{0.6, 0.0, 0.155};
   double radius_m = 0.15;
@@ -33,6 +42,7 @@ struct TaskConfig {
   double start_s = 2.0;
   double score_from_s = 2.0;
   double score_to_s = 17.0;
+  Schedule schedule = Schedule::Authors;
 };
 
 struct Push {
@@ -66,9 +76,11 @@ struct SolverConfig {
 };
 
 struct Config {
+  std::string label;  // names a variant of the study (REPORT.md groups runs by it); "" the main one
   std::string scenario = "circle";
   double duration_s = 17.0;
   std::string model;  // resolved path
+  std::string ee_site = "ee";  // the tracked site of the model
   std::string provider = "analytic";
   OcpSettings ocp;  // weights and x_ref resolved to full vectors
   Vec initial_q;

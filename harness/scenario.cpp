@@ -1,22 +1,52 @@
 #include "harness/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mpc {
 
-Target targetAt(const TaskConfig& task, double t) {
-  if (t < task.start_s) return {task.center_m, false};
+namespace {
+// The cycle time is i * timestep: the tolerance makes 2000 * 0.001 the start
+// at 2 s whatever the rounding (as cycleAt does).
+const double kTimeTolerance_s = 1e-9;
+
+Eigen::Vector3d circleAt(const TaskConfig& task, double t) {
   const double phase = task.omega_rad_s * (t - task.start_s);
-  return {task.center_m + Eigen::Vector3d(0, task.radius_m * std::sin(phase),
-                                          task.radius_m * (1 - std::cos(phase))),
-          true};
+  return task.center_m +
+         Eigen::Vector3d(0, task.radius_m * std::sin(phase), task.radius_m * (1 - std::cos(phase)));
+}
+}  // namespace
+
+bool trackingPhase(const TaskConfig& task, double t) {
+  return t >= task.start_s - kTimeTolerance_s;
+}
+
+Eigen::Vector3d targetAt(const TaskConfig& task, double t) {
+  return trackingPhase(task, t) ? circleAt(task, t) : task.center_m;
 }
 
 void setNodeTargets(Ocp& ocp, const TaskConfig& task, double t) {
-  for (int k = 0; k <= ocp.horizon(); ++k) {
-    const Target target = targetAt(task, t + k * ocp.dt());
-    ocp.setTarget(k, target.p, target.active);
+  const CostWeights& w = ocp.settings().weights;
+  const int N = ocp.horizon();
+  auto weight = [&](int k, bool tracking) {
+    if (k < N) return tracking ? w.ee_tracking : w.ee_reaching;
+    return tracking ? w.ee_tracking_terminal : *w.ee_reaching_terminal;
+  };
+  for (int k = 0; k <= N; ++k) {
+    if (task.schedule == Schedule::PerNode) {
+      const double t_k = t + k * ocp.dt();
+      ocp.setTarget(k, targetAt(task, t_k));
+      ocp.setTrackingWeight(k, weight(k, trackingPhase(task, t_k)));
+      continue;
+    }
+    const bool tracking = trackingPhase(task, t);
+    ocp.setTarget(k, tracking ? circleAt(task, t + std::min(k, N - 1) * ocp.dt()) : task.center_m);
+    ocp.setTrackingWeight(k, weight(k, tracking));
   }
+}
+
+double runningTrackingWeight(const CostWeights& weights, const TaskConfig& task, double t) {
+  return trackingPhase(task, t) ? weights.ee_tracking : weights.ee_reaching;
 }
 
 Eigen::Vector3d pushForceAt(const DisturbanceConfig& disturbance, double t) {

@@ -5,6 +5,13 @@
 
 namespace mpc {
 
+void resolveDerivedWeights(OcpSettings& settings) {
+  if (!(settings.dt_s > 0)) throw std::invalid_argument("ocp.dt_s must be > 0");
+  CostWeights& w = settings.weights;
+  if (!w.ee_reaching_terminal) w.ee_reaching_terminal = 10 * settings.dt_s;
+  if (!w.state_reg_terminal) w.state_reg_terminal = w.state_reg * settings.dt_s;
+}
+
 Vec paperInitialConfiguration() {
   Vec q0(7);
   q0 << 0, 1.0471975511965976, 0, -1.1344640137963142, 0.2, 0.7853981633974483, 0;
@@ -45,7 +52,7 @@ Ocp::Ocp(std::shared_ptr<const DynamicsProvider> dynamics, OcpSettings settings)
       lambda_next_(2 * nv_) {
   const int n = nv_;
   require(settings_.horizon >= 1, "ocp.horizon must be >= 1");
-  require(settings_.dt_s > 0, "ocp.dt_s must be > 0");
+  resolveDerivedWeights(settings_);
   CostWeights& w = settings_.weights;
   if (w.state_w.size() == 0) {
     require(n == 7, "ocp.weights.state_w has no default for a model with nv != 7");
@@ -60,14 +67,15 @@ Ocp::Ocp(std::shared_ptr<const DynamicsProvider> dynamics, OcpSettings settings)
   require(w.state_w.size() == 2 * n, "ocp.weights.state_w needs nx entries");
   require(w.torque_w.size() == n, "ocp.weights.torque_w needs nu entries");
   require(settings_.x_ref.size() == 2 * n, "ocp.x_ref needs nx entries");
-  for (double v : {w.ee_tracking, w.state_reg, w.torque_reg, w.ee_tracking_terminal,
-                   w.state_reg_terminal})
+  for (double v : {w.ee_tracking, w.ee_tracking_terminal, w.ee_reaching, *w.ee_reaching_terminal,
+                   w.state_reg, *w.state_reg_terminal, w.torque_reg})
     require(std::isfinite(v) && v >= 0, "ocp.weights: weights must be finite and >= 0");
 
   x0_ = settings_.x_ref;
   const int N = settings_.horizon;
   targets_.assign(N + 1, Eigen::Vector3d::Zero());
-  active_.assign(N + 1, 0);
+  tracking_w_.assign(N + 1, w.ee_tracking);
+  tracking_w_[N] = w.ee_tracking_terminal;
   nodes_.reserve(N + 1);
   for (int k = 0; k <= N; ++k) nodes_.emplace_back(dynamics_->createData(), 2 * n, n);
 }
@@ -80,22 +88,28 @@ void Ocp::setInitialState(const VecRef& x0) {
   derivatives_current_ = false;
 }
 
-void Ocp::setTarget(int node, const Eigen::Vector3d& p, bool active) {
+void Ocp::setTarget(int node, const Eigen::Vector3d& p) {
   require(node >= 0 && node <= horizon(), "target node out of range");
   targets_[node] = p;
-  active_[node] = active;
+  derivatives_current_ = false;
+}
+
+void Ocp::setTrackingWeight(int node, double weight) {
+  require(node >= 0 && node <= horizon(), "tracking weight node out of range");
+  require(std::isfinite(weight) && weight >= 0, "tracking weight must be finite and >= 0");
+  tracking_w_[node] = weight;
   derivatives_current_ = false;
 }
 
 CostTerms Ocp::terms(NodeData& n, const VecRef& x, const VecRef& u,
-                     const Eigen::Vector3d& target, bool active, bool terminal) const {
+                     const Eigen::Vector3d& target, double tracking_weight,
+                     bool terminal) const {
   const CostWeights& w = settings_.weights;
   CostTerms c;
-  if (active)
-    c.ee_tracking = 0.5 * (terminal ? w.ee_tracking_terminal : w.ee_tracking) *
-                    (n.dyn->ee_pos - target).squaredNorm();
+  if (tracking_weight > 0)
+    c.ee_tracking = 0.5 * tracking_weight * (n.dyn->ee_pos - target).squaredNorm();
   n.state_residual = w.state_w.cwiseProduct(x - settings_.x_ref);
-  c.state_reg = 0.5 * (terminal ? w.state_reg_terminal : w.state_reg) *
+  c.state_reg = 0.5 * (terminal ? *w.state_reg_terminal : w.state_reg) *
                 n.state_residual.squaredNorm();
   if (!terminal) {
     n.torque_residual = w.torque_w.cwiseProduct(u - n.dyn->gravity);
@@ -108,13 +122,13 @@ double Ocp::step(int k, const VecRef& x, const VecRef& u, Vec& x_next) {
   NodeData& n = nodes_[k];
   dynamics_->calc(*n.dyn, x, u, dt());
   x_next = n.dyn->x_next;
-  return dt() * terms(n, x, u, targets_[k], active_[k], false).total();
+  return dt() * terms(n, x, u, targets_[k], tracking_w_[k], false).total();
 }
 
 double Ocp::terminalCost(const VecRef& x) {
   NodeData& n = nodes_[horizon()];
   dynamics_->kinematics(*n.dyn, x.head(nv_), false);
-  return terms(n, x, x.head(0), targets_[horizon()], active_[horizon()], true).total();
+  return terms(n, x, x.head(0), targets_[horizon()], tracking_w_[horizon()], true).total();
 }
 
 double Ocp::rollout(const std::vector<Vec>& us, std::vector<Vec>& xs) {
@@ -128,13 +142,13 @@ double Ocp::rollout(const std::vector<Vec>& us, std::vector<Vec>& xs) {
 // Residuals as terms() leaves them, then l_x = sum_i w_i J_i^T W_i r_i.
 void Ocp::stateGradient(NodeData& n, const VecRef& x, int k, bool terminal) const {
   const CostWeights& w = settings_.weights;
-  const double ee_w = terminal ? w.ee_tracking_terminal : w.ee_tracking;
-  const double x_w = terminal ? w.state_reg_terminal : w.state_reg;
+  const double ee_w = tracking_w_[k];
+  const double x_w = terminal ? *w.state_reg_terminal : w.state_reg;
   const double scale = terminal ? 1.0 : dt();
   const DynamicsData& d = *n.dyn;
   n.state_residual = w.state_w.cwiseProduct(x - settings_.x_ref);
   n.lx = (scale * x_w) * w.state_w.cwiseProduct(n.state_residual);
-  if (active_[k]) n.lx.head(nv_).noalias() += (scale * ee_w) * d.ee_jac.transpose() *
+  if (ee_w > 0) n.lx.head(nv_).noalias() += (scale * ee_w) * d.ee_jac.transpose() *
                                               (d.ee_pos - targets_[k]);
 }
 
@@ -148,8 +162,8 @@ void Ocp::costDerivatives(NodeData& n, const VecRef& x, const VecRef& u, int k, 
                           bool hessians) const {
   const CostWeights& w = settings_.weights;
   const int nv = nv_;
-  const double ee_w = terminal ? w.ee_tracking_terminal : w.ee_tracking;
-  const double x_w = terminal ? w.state_reg_terminal : w.state_reg;
+  const double ee_w = tracking_w_[k];
+  const double x_w = terminal ? *w.state_reg_terminal : w.state_reg;
   const double scale = terminal ? 1.0 : dt();
   const DynamicsData& d = *n.dyn;
 
@@ -163,7 +177,7 @@ void Ocp::costDerivatives(NodeData& n, const VecRef& x, const VecRef& u, int k, 
 
   n.lxx.setZero();
   n.lxx.diagonal() = (scale * x_w) * w.state_w.cwiseAbs2();
-  if (active_[k])
+  if (ee_w > 0)
     n.lxx.topLeftCorner(nv, nv).noalias() += (scale * ee_w) * d.ee_jac.transpose() * d.ee_jac;
   if (terminal) return;
   const double u_w = scale * w.torque_reg;
@@ -232,9 +246,11 @@ double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us,
 }
 
 CostTerms Ocp::runningTerms(const VecRef& x, const VecRef& u, const Eigen::Vector3d& target,
-                            bool active) {
+                            double tracking_weight) {
+  require(std::isfinite(tracking_weight) && tracking_weight >= 0,
+          "tracking weight must be finite and >= 0");
   dynamics_->calc(*scratch_.dyn, x, u, dt());
-  return terms(scratch_, x, u, target, active, false);
+  return terms(scratch_, x, u, target, tracking_weight, false);
 }
 
 Vec Ocp::gravity(const VecRef& q) {

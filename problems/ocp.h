@@ -1,25 +1,34 @@
-// The paper's optimal control problem (../shared/reference/paper-setup.md):
+// The paper's optimal control problem (configs/paper-setup.md):
 // state x = (q, v), joint torques u, semi-implicit Euler at dt over N nodes,
-//   J = sum_{k<N} dt l(x_k, u_k) + l_N(x_N),
-//   l   = w_ee/2 |p_ee(q) - p_k|^2 + w_x/2 |s .* (x - x_ref)|^2 + w_u/2 |t .* (u - g(q))|^2,
-//   l_N = w_ee/2 |p_ee(q) - p_N|^2 + w_x/2 |s .* (x - x_ref)|^2,
-// where the tracking term of node k is switched off while the task is idle.
+//   J = sum_{k<N} dt l_k(x_k, u_k) + l_N(x_N),
+//   l_k = w_k/2 |p_ee(q) - p_k|^2 + w_x/2 |s .* (x - x_ref)|^2 + w_u/2 |t .* (u - g(q))|^2,
+//   l_N = w_N/2 |p_ee(q) - p_N|^2 + w_xN/2 |s .* (x - x_ref)|^2,
+// where each node's tracking weight w_k and target p_k are set by the task
+// (the authors switch weights when the circle starts; harness/scenario.h).
 // Solvers see it through rollout, step, calcDiff and the adjoint gradients.
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "problems/dynamics.h"
 
 namespace mpc {
 
+// The authors' weights (configs/paper-setup.md). Their OCP library multiplies
+// every terminal weight by dt, hence the derived defaults; the tracking weights
+// of the circle (set when it starts) are not. The two phases' tracking weights
+// are applied to the nodes by the task (harness/scenario.cpp); a new Ocp starts
+// with the tracking phase's.
 struct CostWeights {
-  double ee_tracking = 30.0;
+  double ee_tracking = 30.0;           // running nodes, from the task's start
+  double ee_tracking_terminal = 30.0;  // terminal node, from the task's start
+  double ee_reaching = 1.0;            // running nodes, before the task's start
+  std::optional<double> ee_reaching_terminal;  // terminal, before the start; unset: 10 dt
   double state_reg = 0.01;
+  std::optional<double> state_reg_terminal;    // unset: state_reg dt
   double torque_reg = 1e-4;
-  double ee_tracking_terminal = 30.0;
-  double state_reg_terminal = 0.01;
   Vec state_w;   // s, nx entries; empty: the paper's (20,20,20,10,10,10,10, 2 x7)
   Vec torque_w;  // t, nu entries; empty: ones
 };
@@ -30,6 +39,10 @@ struct OcpSettings {
   CostWeights weights;
   Vec x_ref;  // empty: (paper q0, 0)
 };
+
+// Fills the terminal weights left unset with their dt-scaled defaults; throws
+// std::invalid_argument naming the setting when dt is not positive.
+void resolveDerivedWeights(OcpSettings& settings);
 
 // The paper's q0 (rad), the configuration the arm starts in and regularises to.
 Vec paperInitialConfiguration();
@@ -60,13 +73,20 @@ class Ocp {
   int nx() const { return 2 * nv_; }
   int nu() const { return nv_; }
   double dt() const { return settings_.dt_s; }
+  // Every weight resolved (resolveDerivedWeights).
+  const OcpSettings& settings() const { return settings_; }
   const DynamicsProvider& dynamics() const { return *dynamics_; }
 
   // Throws std::invalid_argument on a wrong size or a non-finite entry.
   void setInitialState(const VecRef& x0);
   const Vec& initialState() const { return x0_; }
-  // Node 0..N; an inactive node has no tracking term.
-  void setTarget(int node, const Eigen::Vector3d& p, bool active = true);
+  // Node 0..N: the tracking term's target and weight (0 switches it off; a
+  // running node's cost is multiplied by dt on top). Weights start at the
+  // tracking phase's (ee_tracking, ee_tracking_terminal).
+  void setTarget(int node, const Eigen::Vector3d& p);
+  void setTrackingWeight(int node, double weight);
+  const Eigen::Vector3d& target(int node) const { return targets_[node]; }
+  double trackingWeight(int node) const { return tracking_w_[node]; }
 
   // xs[0] = x0, xs[k+1] = f(xs[k], us[k]); returns J. xs must hold N+1 states.
   double rollout(const std::vector<Vec>& us, std::vector<Vec>& xs);
@@ -91,16 +111,17 @@ class Ocp {
   // throws std::logic_error when the problem changed since then.
   void costDerivatives(int k, const VecRef& x, const VecRef& u, bool hessians);
 
-  // The running cost's terms (not scaled by dt) at one state and torque.
+  // The running cost's terms (not scaled by dt) at one state and torque, with
+  // the tracking term at the given target and weight.
   CostTerms runningTerms(const VecRef& x, const VecRef& u, const Eigen::Vector3d& target,
-                         bool active);
+                         double tracking_weight);
   // g(q), the gravity-compensation torque.
   Vec gravity(const VecRef& q);
 
  private:
   // Both read ee_pos, gravity (running) and their derivatives from n.dyn.
   CostTerms terms(NodeData& n, const VecRef& x, const VecRef& u, const Eigen::Vector3d& target,
-                  bool active, bool terminal) const;
+                  double tracking_weight, bool terminal) const;
   void costDerivatives(NodeData& n, const VecRef& x, const VecRef& u, int k, bool terminal,
                        bool hessians) const;
   // The two parts of the cost gradient that both gradients share: lx from the
@@ -114,7 +135,7 @@ class Ocp {
   int nv_;
   Vec x0_;
   std::vector<Eigen::Vector3d> targets_;
-  std::vector<char> active_;
+  std::vector<double> tracking_w_;
   std::vector<NodeData> nodes_;  // N running nodes and the terminal node
   NodeData scratch_;             // for runningTerms and gravity
   Vec lambda_, lambda_next_;     // adjoint

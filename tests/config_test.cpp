@@ -19,6 +19,29 @@ TEST(Config, CircleJsonSpellsOutTheDefaults) {
   EXPECT_EQ(disturbance_defaults["disturbance"]["pushes"].size(), 4u);
 }
 
+// circle.json once spelled out score_from_s and score_to_s, which froze them.
+TEST(Config, ScoredWindowFollowsTheStartAndTheDuration) {
+  const Config later = loadConfig(kCircle, {"task.start_s=3"});
+  EXPECT_EQ(later.task.score_from_s, 3.0);
+  EXPECT_EQ(later.task.score_to_s, 17.0);
+  const Config shorter = loadConfig(kCircle, {"duration_s=1"});  // ends before the start
+  EXPECT_EQ(shorter.task.score_from_s, 0.0);
+  EXPECT_EQ(shorter.task.score_to_s, 1.0);
+  const nlohmann::json resolved = toJson(shorter);
+  EXPECT_EQ(resolved["task"]["score_from_s"], 0.0);
+  EXPECT_EQ(resolved["task"]["score_to_s"], 1.0);
+}
+
+TEST(Config, TerminalWeightsFollowDtUnlessSet) {
+  const Config c = loadConfig(kCircle, {"ocp.dt_s=0.02"});
+  EXPECT_DOUBLE_EQ(*c.ocp.weights.state_reg_terminal, 0.01 * 0.02);
+  EXPECT_DOUBLE_EQ(*c.ocp.weights.ee_reaching_terminal, 10 * 0.02);
+  const Config set = loadConfig(kCircle, {"ocp.weights.state_reg_terminal=0.5"});
+  EXPECT_EQ(*set.ocp.weights.state_reg_terminal, 0.5);
+  EXPECT_THROW(loadConfig(kCircle, {"ocp.weights.ee_reaching_terminal=-1"}), InputError);
+  EXPECT_THROW(loadConfig(kCircle, {"task.schedule=node5"}), InputError);
+}
+
 TEST(Config, ResolvedConfigParsesBackToItself) {
   const nlohmann::json resolved =
       toJson(loadConfig(kDisturbance, {"solver.budget.mode=wall_clock", "ocp.horizon=7"}));

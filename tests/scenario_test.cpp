@@ -3,17 +3,84 @@
 #include <cmath>
 
 #include "harness/scenario.h"
+#include "support.h"
 
 namespace mpc {
 namespace {
 
-TEST(Scenario, TargetIsInactiveBeforeTheStartThenOnTheCircle) {
+// The circle of the default task at time t (from its 2 s start).
+Eigen::Vector3d circle(double t) { return test::circleTarget(t); }
+
+TEST(Scenario, TargetIsTheStartPointBeforeTheStartThenOnTheCircle) {
   const TaskConfig task;
-  EXPECT_FALSE(targetAt(task, 1.999).active);
-  EXPECT_EQ(targetAt(task, 1.999).p, task.center_m);
-  const Target quarter = targetAt(task, task.start_s + M_PI / 2 / task.omega_rad_s);
-  EXPECT_TRUE(quarter.active);
-  EXPECT_LT((quarter.p - (task.center_m + Eigen::Vector3d(0, 0.15, 0.15))).norm(), 1e-12);
+  EXPECT_FALSE(trackingPhase(task, 1.999));
+  EXPECT_EQ(targetAt(task, 1.999), task.center_m);
+  EXPECT_TRUE(trackingPhase(task, 2000 * 0.001));
+  const Eigen::Vector3d quarter = targetAt(task, task.start_s + M_PI / 2 / task.omega_rad_s);
+  EXPECT_LT((quarter - (task.center_m + Eigen::Vector3d(0, 0.15, 0.15))).norm(), 1e-12);
+}
+
+// The OCP with weights that tell every phase and node kind apart.
+Ocp distinctWeightsOcp() {
+  OcpSettings settings;
+  settings.weights.ee_tracking = 30;
+  settings.weights.ee_tracking_terminal = 31;
+  settings.weights.ee_reaching = 1;
+  settings.weights.ee_reaching_terminal = 0.4;
+  return Ocp(makeDynamicsProvider("analytic", test::arm()), settings);
+}
+
+TEST(Scenario, LastCycleBeforeTheStartReachesTheStartPointWithReachingWeights) {
+  Ocp ocp = distinctWeightsOcp();
+  const TaskConfig task;
+  // Nodes 1..5 of this cycle lie after the start: the phase is the cycle's.
+  setNodeTargets(ocp, task, 1.999);
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_EQ(ocp.target(k), task.center_m) << "node " << k;
+    EXPECT_EQ(ocp.trackingWeight(k), 1.0) << "node " << k;
+  }
+  EXPECT_EQ(ocp.target(5), task.center_m);
+  EXPECT_EQ(ocp.trackingWeight(5), 0.4);
+}
+
+TEST(Scenario, FirstCycleAfterTheStartTracksTheCircleNodeByNode) {
+  Ocp ocp = distinctWeightsOcp();
+  const TaskConfig task;
+  const double t = 2000 * 0.001;  // the closed loop's cycle 2000
+  setNodeTargets(ocp, task, t);
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_LT((ocp.target(k) - circle(2.0 + k * 0.04)).norm(), 1e-12) << "node " << k;
+    EXPECT_EQ(ocp.trackingWeight(k), 30.0) << "node " << k;
+  }
+  // The terminal node shares running node N-1's target, with its own weight.
+  EXPECT_LT((ocp.target(5) - circle(2.0 + 4 * 0.04)).norm(), 1e-12);
+  EXPECT_GT((ocp.target(5) - circle(2.0 + 5 * 0.04)).norm(), 1e-3);
+  EXPECT_EQ(ocp.trackingWeight(5), 31.0);
+}
+
+TEST(Scenario, PerNodeScheduleGivesEachNodeThePhaseOfItsOwnTime) {
+  Ocp ocp = distinctWeightsOcp();
+  TaskConfig task;
+  task.schedule = Schedule::PerNode;
+  // Nodes 0..2 lie before the start (1.9, 1.94, 1.98 s), nodes 3..5 after it.
+  setNodeTargets(ocp, task, 1.9);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(ocp.target(k), task.center_m) << "node " << k;
+    EXPECT_EQ(ocp.trackingWeight(k), 1.0) << "node " << k;
+  }
+  for (int k = 3; k <= 5; ++k)
+    EXPECT_LT((ocp.target(k) - circle(1.9 + k * 0.04)).norm(), 1e-12) << "node " << k;
+  EXPECT_EQ(ocp.trackingWeight(4), 30.0);
+  EXPECT_EQ(ocp.trackingWeight(5), 31.0);  // the terminal node at t + N dt, its own weight
+}
+
+TEST(Scenario, RunningTrackingWeightFollowsTheCyclesPhase) {
+  CostWeights w;
+  w.ee_tracking = 30;
+  w.ee_reaching = 1;
+  const TaskConfig task;
+  EXPECT_EQ(runningTrackingWeight(w, task, 1.999), 1.0);
+  EXPECT_EQ(runningTrackingWeight(w, task, 2.0), 30.0);
 }
 
 }  // namespace

@@ -29,7 +29,7 @@ struct Nodes {
 const Nodes& nodes() {
   static const Nodes nodes = [] {
     Nodes ns;
-    ns.arm = ArmModel::load(std::string(MPC_SOURCE_DIR) + "/problems/models/iiwa14.xml");
+    ns.arm = ArmModel::load(std::string(MPC_SOURCE_DIR) + "/problems/models/iiwa14_authors.xml");
     const mjModel* m = ns.arm->mj();
     const int nv = ns.arm->nv();
     std::mt19937 rng(7);
