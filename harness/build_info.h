@@ -1,4 +1,6 @@
 // Where a number came from: the commit, compiler and CPU, for every result file.
+// The commit and dirty flag are the sources' when this binary was built
+// (cmake/git_state.cmake), whatever the checkout holds when it runs.
 #pragma once
 
 #include <nlohmann/json.hpp>

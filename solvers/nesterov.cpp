@@ -57,10 +57,17 @@ SolveResult NesterovSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget)
   if (!std::isfinite(cost)) tracker.diverged();
   y_us_ = t.us;
   y_xs_ = t.xs;
+  double y_cost = cost;
   double momentum_t = 1;
   while (tracker.mayStart()) {
     grad_norm = timedGradient(ocp, y_xs_, y_us_, grad_, result.times);
-    if (tracker.converged(grad_norm)) break;
+    if (tracker.converged(grad_norm)) {
+      // The gradient that met the tolerance is y's, so y is the solution.
+      t.us = y_us_;
+      t.xs = y_xs_;
+      cost = y_cost;
+      break;
+    }
     Stopwatch clock;
     for (int n = 0; n < N; ++n) next_us_[n] = y_us_[n] - alpha_ * grad_[n];
     result.times.algebra_us += clock.lap();
@@ -89,11 +96,16 @@ SolveResult NesterovSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget)
     result.times.algebra_us += clock.us();
     if (beta == 0) {
       y_xs_ = t.xs;
-    } else if (!std::isfinite(timedRollout(ocp, y_us_, y_xs_, result.times))) {
-      // An extrapolation that does not roll out: restart from u+.
-      y_us_ = t.us;
-      y_xs_ = t.xs;
-      momentum_t = 1;
+      y_cost = cost;
+    } else {
+      y_cost = timedRollout(ocp, y_us_, y_xs_, result.times);
+      if (!std::isfinite(y_cost)) {
+        // An extrapolation that does not roll out: restart from u+.
+        y_us_ = t.us;
+        y_xs_ = t.xs;
+        y_cost = cost;
+        momentum_t = 1;
+      }
     }
     tracker.record(cost, grad_norm);
   }

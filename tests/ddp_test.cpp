@@ -243,14 +243,19 @@ TEST(Ddp, AbsurdProblemsNeverReturnNonFiniteTrajectories) {
   struct Case {
     const char* what;
     double velocity, target_distance, torque;
+    SolveStatus ends;
   };
   // Each ends differently: no positive definite Quu at any reg (Failed),
   // derivatives that overflow (Diverged), a cost that overflows (Diverged),
-  // an unreachable target (line searches that barely progress).
+  // a far target (line searches that barely progress: the budget ends it),
+  // a target so far that no step is accepted at any reg (Failed).
   const Case cases[] = {
-      {"v0 = 1e2 rad/s", 1e2, 0, 0},        {"v0 = 1e4 rad/s", 1e4, 0, 0},
-      {"v0 = 1e6 rad/s", 1e6, 0, 0},        {"target 1e6 m away", 0, 1e6, 0},
-      {"target 1e100 m away", 0, 1e100, 0}, {"u = 1e6 Nm", 0, 0, 1e6},
+      {"v0 = 1e2 rad/s", 1e2, 0, 0, SolveStatus::Failed},
+      {"v0 = 1e4 rad/s", 1e4, 0, 0, SolveStatus::Diverged},
+      {"v0 = 1e6 rad/s", 1e6, 0, 0, SolveStatus::Diverged},
+      {"target 1e6 m away", 0, 1e6, 0, SolveStatus::MaxIterations},
+      {"target 1e100 m away", 0, 1e100, 0, SolveStatus::Failed},
+      {"u = 1e6 Nm", 0, 0, 1e6, SolveStatus::Diverged},
   };
   for (const Case& c : cases) {
     Ocp ocp = test::paperOcp();
@@ -265,7 +270,10 @@ TEST(Ddp, AbsurdProblemsNeverReturnNonFiniteTrajectories) {
     DdpSolver ddp;
     ddp.setParameters({{"reg_init", 1e-9}});
     const SolveResult r = ddp.solve(ocp, t, toTolerance(1e-8, 50));
-    EXPECT_NE(std::string(toString(r.status)), "unknown") << c.what;
+    // The status names how the solve ended: a solver that calls overflowing
+    // derivatives a failure, or that stops flagging a hopeless
+    // regularisation and spins to its budget, fails here.
+    EXPECT_EQ(toString(r.status), std::string(toString(c.ends))) << c.what;
     EXPECT_TRUE(test::finite(t)) << c.what;
     if (std::isfinite(r.initial_cost)) {
       EXPECT_TRUE(std::isfinite(r.cost)) << c.what;

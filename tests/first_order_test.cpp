@@ -9,21 +9,26 @@
 namespace mpc {
 namespace {
 
+// The hand-computed test's ADAM: the default step and eps, and two different
+// betas (the paper's are both 0.8), so that a solver that swaps them, in the
+// moments or in their bias corrections, fails it.
+const double kAlpha = 0.1, kBeta1 = 0.9, kBeta2 = 0.999, kEps = 1e-8;
+
 // Hand-computed ADAM: moments from the gradients so far, bias-corrected with
 // the iteration index k of the current solve.
 std::vector<Vec> adamStep(const std::vector<Vec>& us, const std::vector<std::vector<Vec>>& grads,
                           int k) {
-  const double alpha = 0.1, b = 0.8, eps = 1e-8;
   std::vector<Vec> next = us;
   for (size_t n = 0; n < us.size(); ++n)
     for (int i = 0; i < us[n].size(); ++i) {
       double m = 0, v = 0;
       for (const auto& g : grads) {
-        m = b * m + (1 - b) * g[n][i];
-        v = b * v + (1 - b) * g[n][i] * g[n][i];
+        m = kBeta1 * m + (1 - kBeta1) * g[n][i];
+        v = kBeta2 * v + (1 - kBeta2) * g[n][i] * g[n][i];
       }
-      const double correction = 1 - std::pow(b, k + 2);
-      next[n][i] -= alpha * (m / correction) / (std::sqrt(v / correction) + eps);
+      const double m_hat = m / (1 - std::pow(kBeta1, k + 2));
+      const double v_hat = v / (1 - std::pow(kBeta2, k + 2));
+      next[n][i] -= kAlpha * m_hat / (std::sqrt(v_hat) + kEps);
     }
   return next;
 }
@@ -41,14 +46,15 @@ TEST(Agd, FirstIterationsMatchAHandComputedAdamStep) {
   Trajectory t = test::gravityGuess(ocp);
   const std::vector<Vec> u0 = t.us;
   const auto g0 = gradientAt(ocp, t);
-  auto agd = makeSolver("agd");
+  auto agd = makeSolver("agd", {{"adam_beta1", kBeta1}, {"adam_beta2", kBeta2}});
   ASSERT_EQ(agd->solve(ocp, t, Budget{1}).iterations, 1);
   const auto after_one = adamStep(u0, {g0}, 0);
   for (int k = 0; k < ocp.horizon(); ++k) {
     EXPECT_LT((t.us[k] - after_one[k]).norm(), 1e-12) << "node " << k;
-    // From zero moments a torque moves by alpha sqrt((1-b)/(1-b^2)) whatever
+    // From zero moments a torque moves by alpha sqrt(1+b2)/(1+b1) whatever
     // its gradient's size (eps aside, which only the tiniest entries notice).
-    EXPECT_NEAR((t.us[k] - u0[k]).cwiseAbs().maxCoeff(), 0.1 * std::sqrt(0.2 / 0.36), 1e-7);
+    EXPECT_NEAR((t.us[k] - u0[k]).cwiseAbs().maxCoeff(),
+                kAlpha * std::sqrt(1 + kBeta2) / (1 + kBeta1), 1e-7);
   }
   // A second iteration in the same solve: moments accumulate, index 1.
   Trajectory again{t.xs, u0};
@@ -100,10 +106,22 @@ TEST(FirstOrder, EverySolverStopsAtItsWallClockBudget) {
   for (const char* name : {"agd", "gd", "nesterov"}) {
     Ocp ocp = test::paperOcp("analytic", 40, 0.01);
     Trajectory t = test::gravityGuess(ocp);
-    const SolveResult r = makeSolver(name)->solve(ocp, t, Budget{100000, 2000.0});
+    const Budget budget{100000, 2000.0};
+    const SolveResult r = makeSolver(name)->solve(ocp, t, budget);
     EXPECT_EQ(r.status, SolveStatus::WallClock) << name;
     EXPECT_GT(r.iterations, 0) << name;
     EXPECT_LT(r.iterations, 100000) << name;
+    double slowest = 0, previous = 0;
+    for (const IterationRecord& rec : r.trace) {
+      slowest = std::max(slowest, rec.elapsed_us - previous);
+      previous = rec.elapsed_us;
+    }
+    // The status and the count alone pass a clock read in the wrong unit
+    // (a 2 s budget ends in WallClock too, after some 10^4 iterations). Only
+    // an iteration slower than all before it overshoots; the 10 ms allow for
+    // the scheduler of a busy machine.
+    EXPECT_LT(r.elapsed_us, budget.wall_us + 5 * slowest + 10000)
+        << name << ", " << r.iterations << " iterations";
   }
 }
 
@@ -118,6 +136,27 @@ TEST(FirstOrder, EverySolverStopsAtItsTolerance) {
     EXPECT_EQ(r.status, SolveStatus::Converged) << name;
     EXPECT_LE(r.grad_norm, tolerance) << name;
   }
+}
+
+// Nesterov takes its gradient at the extrapolated point y, not at the iterate
+// u: a converged solve has to return the point whose gradient met the
+// tolerance, with that point's norm and cost. Without restarts y differs from
+// u from the second iteration on, so the convergence happens at a y != u.
+TEST(Nesterov, ConvergedSolveReturnsThePointWhoseGradientMetTheTolerance) {
+  Ocp ocp = test::paperOcp();
+  Trajectory t = test::gravityGuess(ocp);
+  auto nesterov = makeSolver("nesterov", {{"restart", "none"}});
+  const double tolerance = 0.5 * nesterov->solve(ocp, t, Budget{1}).trace[0].grad_norm;
+  const SolveResult r = nesterov->solve(ocp, t, Budget{100000, 0, tolerance});
+  ASSERT_EQ(r.status, SolveStatus::Converged);
+  ASSERT_GT(r.iterations, 1);
+  Trajectory rolled = t;
+  double squared = 0;
+  for (const Vec& g : gradientAt(ocp, rolled)) squared += g.squaredNorm();
+  EXPECT_LE(std::sqrt(squared), tolerance) << "after " << r.iterations << " iterations";
+  EXPECT_NEAR(std::sqrt(squared), r.grad_norm, 1e-12 * r.grad_norm);
+  EXPECT_EQ(ocp.rollout(t.us, rolled.xs), r.cost);
+  EXPECT_EQ(rolled.xs, t.xs) << "the returned states are the rollout of the returned controls";
 }
 
 TEST(FirstOrder, AnAbsurdStepEndsWithAStatusAndAFiniteTrajectory) {

@@ -109,29 +109,73 @@ Vec stacked(const std::vector<Vec>& grad) {
   return all;
 }
 
+// dJ/dU at us by central differences of the rolled-out cost.
+Vec rolledOutCostGradientFd(Ocp& ocp, const std::vector<Vec>& us) {
+  const double h = 1e-5;
+  std::vector<Vec> xs(ocp.horizon() + 1);
+  std::vector<Vec> fd(ocp.horizon(), Vec(ocp.nu()));
+  for (int k = 0; k < ocp.horizon(); ++k)
+    for (int i = 0; i < ocp.nu(); ++i) {
+      auto perturbed = us;
+      perturbed[k][i] += h;
+      const double plus = ocp.rollout(perturbed, xs);
+      perturbed[k][i] -= 2 * h;
+      fd[k][i] = (plus - ocp.rollout(perturbed, xs)) / (2 * h);
+    }
+  return stacked(fd);
+}
+
+// Both adjoint gradients of ocp at its rollout of us against finite differences.
+void expectAdjointGradientsMatchFiniteDifferences(Ocp& ocp, const std::vector<Vec>& us,
+                                                  const std::string& provider,
+                                                  const std::string& what) {
+  std::vector<Vec> xs(ocp.horizon() + 1);
+  ocp.rollout(us, xs);
+  std::vector<Vec> products(ocp.horizon(), Vec(ocp.nu()));
+  ocp.gradient(xs, us, products);
+  const std::vector<Vec> jacobians = calcDiffGradient(ocp, xs, us);
+  const Vec fd = rolledOutCostGradientFd(ocp, us);
+  // mujoco-fd's forward differences carry O(eps) error into the adjoint.
+  const double tolerance = provider == "analytic" ? 1e-6 : 1e-3;
+  EXPECT_LT(test::relativeError(stacked(jacobians), fd), tolerance) << what;
+  EXPECT_LT(test::relativeError(stacked(products), fd), tolerance) << what;
+}
+
 TEST(Ocp, AdjointGradientsMatchFiniteDifferencesOfTheRolledOutCost) {
   for (const char* provider : {"analytic", "mujoco-fd"}) {
     Rolled r(provider);
-    Ocp& ocp = r.ocp;
-    std::vector<Vec> products(ocp.horizon(), Vec(ocp.nu()));
-    ocp.gradient(r.t.xs, r.t.us, products);
-    const std::vector<Vec> jacobians = calcDiffGradient(ocp, r.t.xs, r.t.us);
+    expectAdjointGradientsMatchFiniteDifferences(r.ocp, r.t.us, provider, provider);
+  }
+}
 
-    const double h = 1e-5;
-    std::vector<Vec> xs = r.t.xs;
-    std::vector<Vec> fd(ocp.horizon(), Vec(ocp.nu()));
-    for (int k = 0; k < ocp.horizon(); ++k)
-      for (int i = 0; i < ocp.nu(); ++i) {
-        auto us = r.t.us;
-        us[k][i] += h;
-        const double plus = ocp.rollout(us, xs);
-        us[k][i] -= 2 * h;
-        fd[k][i] = (plus - ocp.rollout(us, xs)) / (2 * h);
+TEST(Ocp, EachCostTermsAdjointGradientMatchesFiniteDifferencesOnItsOwn) {
+  // Near the gravity guess the torque term is a small part of the paper's
+  // gradient (1e-6 to 1e-5 of it, with the state weights), so the test above
+  // sees a bug in it by a small margin over its bound of 1e-6 or not at all,
+  // and mujoco-fd's bound of 1e-3 never. On its own a term's error is the
+  // whole error, measured: 1 with the torque term's gradient dropped, 0.95
+  // with it left out of the products' gradient, 0.14 with its q-part
+  // (-dg/dq^T lu) left out of calcDiff's lx.
+  enum Term { Tracking, State, Torque };
+  const char* const names[] = {"tracking", "state regularisation", "torque regularisation"};
+  for (const char* provider : {"analytic", "mujoco-fd"}) {
+    const std::vector<Vec> us = Rolled(provider).t.us;
+    for (Term term : {Tracking, State, Torque}) {
+      OcpSettings settings;
+      settings.horizon = 10;
+      settings.dt_s = 0.02;
+      CostWeights& w = settings.weights;
+      if (term != Tracking) w.ee_tracking = w.ee_tracking_terminal = 0;
+      if (term != State) {
+        w.state_reg = 0;
+        w.state_reg_terminal = 0.0;
       }
-    // mujoco-fd's forward differences carry O(eps) error into the adjoint.
-    const double tolerance = std::string(provider) == "analytic" ? 1e-6 : 1e-3;
-    EXPECT_LT(test::relativeError(stacked(jacobians), stacked(fd)), tolerance) << provider;
-    EXPECT_LT(test::relativeError(stacked(products), stacked(fd)), tolerance) << provider;
+      if (term != Torque) w.torque_reg = 0;
+      Ocp ocp(makeDynamicsProvider(provider, test::arm()), settings);
+      for (int k = 0; k <= ocp.horizon(); ++k) ocp.setTarget(k, test::circleTarget(2.0 + k * 0.02));
+      expectAdjointGradientsMatchFiniteDifferences(ocp, us, provider,
+                                                   std::string(provider) + ", " + names[term]);
+    }
   }
 }
 
@@ -196,13 +240,15 @@ TEST(Ocp, BadSettingsNameTheKey) {
   EXPECT_THROW(Ocp(makeDynamicsProvider("analytic", test::arm()), bad), std::invalid_argument);
 }
 
-TEST(Ocp, InactiveTargetsLeaveOnlyRegularisation) {
+TEST(Ocp, ZeroTrackingWeightLeavesOnlyRegularisation) {
   Ocp ocp = test::paperOcp();
   const Vec x0 = ocp.initialState();
   const Vec g = ocp.gravity(x0.head(ocp.nu()));
-  const CostTerms on = ocp.runningTerms(x0, g, test::circleTarget(2.5), true);
-  const CostTerms off = ocp.runningTerms(x0, g, test::circleTarget(2.5), false);
+  const CostTerms on = ocp.runningTerms(x0, g, test::circleTarget(2.5), 30);
+  const CostTerms half = ocp.runningTerms(x0, g, test::circleTarget(2.5), 15);
+  const CostTerms off = ocp.runningTerms(x0, g, test::circleTarget(2.5), 0);
   EXPECT_GT(on.ee_tracking, 0);
+  EXPECT_DOUBLE_EQ(half.ee_tracking, on.ee_tracking / 2);
   EXPECT_EQ(off.ee_tracking, 0);
   EXPECT_NEAR(off.state_reg, 0, 1e-15);  // x0 = x_ref
   EXPECT_NEAR(off.torque_reg, 0, 1e-15);  // u = g(q0)
