@@ -46,6 +46,18 @@ add_library(mpc_harness STATIC ${HARNESS_SOURCES})
 target_link_libraries(mpc_harness PUBLIC mpc_solvers)
 target_compile_definitions(mpc_harness PUBLIC
   MPC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" MPC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+# The commit and dirty state of the sources as built, for harness/build_info.cpp:
+# recorded on every build (a custom target is always out of date), so a stale
+# binary cannot claim the current HEAD; the header changes, and
+# build_info.cpp recompiles, only when the state does.
+set(GIT_STATE_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/git_state.h)
+add_custom_target(git_state
+  COMMAND ${CMAKE_COMMAND} -DMPC_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+          -DMPC_OUTPUT=${GIT_STATE_HEADER} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/git_state.cmake
+  BYPRODUCTS ${GIT_STATE_HEADER}
+  VERBATIM)
+add_dependencies(mpc_harness git_state)
+target_include_directories(mpc_harness PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 add_executable(mpcbench harness/main.cpp)
 target_link_libraries(mpcbench PRIVATE mpc_harness CLI11::CLI11)
@@ -61,11 +73,16 @@ target_link_libraries(unit_tests PRIVATE mpc_harness GTest::gtest GTest::gtest_m
 include(GoogleTest)
 gtest_discover_tests(unit_tests WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
   DISCOVERY_TIMEOUT 60)
-target_compile_definitions(unit_tests PRIVATE MPCBENCH_EXE="$<TARGET_FILE:mpcbench>")
+target_compile_definitions(unit_tests PRIVATE MPCBENCH_EXE="$<TARGET_FILE:mpcbench>"
+  MPC_CMAKE_COMMAND="${CMAKE_COMMAND}")
 add_dependencies(unit_tests mpcbench)
 
 # The regression gate must be able to fail: one AGD iteration with a tiny step
 # has to trip it, naming the metric.
 add_test(NAME Gate.FailsOnADegradedSolver
   COMMAND sh -c "! /usr/bin/python3 harness/gate.py --mpcbench $<TARGET_FILE:mpcbench> --override agd:solver.budget.iterations=1 --override agd:solver.params.alpha=1e-4 > ${CMAKE_CURRENT_BINARY_DIR}/gate-degraded.log 2>&1 && grep -q 'FAIL circle-agd tracking_error_mm.rms' ${CMAKE_CURRENT_BINARY_DIR}/gate-degraded.log"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+
+# plots/report.py's verdicts (quality, cost per iteration) on synthetic metrics.
+add_test(NAME Report.Verdicts COMMAND /usr/bin/python3 tests/report_test.py
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

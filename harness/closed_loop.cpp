@@ -74,9 +74,67 @@ struct Simulation {
   int cycle_iterations = 0;  // the per-cycle budget (the calibrated count in equal_compute)
   nlohmann::json budget, warmup, status_counts = nlohmann::json::object();
   bool feedback_used = false;
+  std::vector<SampledProblem> problems;  // of the cycles asked for that the run reached
 };
 
-Simulation simulateUnchecked(const Config& c, bool show_progress, const std::string& label) {
+// What a simulation is asked for beyond its config.
+struct SimulationRequest {
+  bool progress = false;  // report progress on stderr, with the label
+  std::string label;
+  // equal_compute: the count to run instead of calibrating one (0: calibrate).
+  // The reference run without pushes reuses its run's count.
+  int calibrated_iterations = 0;
+  std::vector<size_t> sample_cycles;  // ascending: the cycles whose problems to keep
+};
+
+// Problems sampled per run: for the equal_compute calibration (from its
+// pilot) and for per_iteration_fit (from the run itself).
+const size_t kSampledProblems = 100;
+// The pilot: the config at the large timed count, from t = 0 until shortly
+// after the task's start (or the run's end), sampled over its last 2 s: the
+// hold before the start, the transient onto the circle and tracking. At that
+// count the warm starts are about as converged as in an equal_compute loop,
+// which DDP's cost per iteration depends on (its line search), and a timed
+// solve of the large count repeats the pilot's own (from a reset solver).
+const int kPilotIterations = kLargeIterations;
+const double kPilotAfterStart_s = 1.5;
+const double kPilotSampleSpan_s = 2.0;
+
+Simulation simulate(const Config& c, const SimulationRequest& request);
+
+// budget.calibration of an equal_compute run, its count in `iterations`.
+// Throws CalibrationDiverged when the pilot diverged before its first sample
+// or the solver diverged on every problem timed.
+nlohmann::json calibrateOnPilot(const Config& c, const SimulationRequest& request,
+                                int& iterations) {
+  Config pilot = c;
+  pilot.duration_s = std::min(c.duration_s, c.task.start_s + kPilotAfterStart_s);
+  pilot.solver.budget.mode = BudgetMode::Iterations;
+  pilot.solver.budget.iterations = kPilotIterations;
+  const double dt = c.arm->mj()->opt.timestep;
+  SimulationRequest r;
+  r.progress = request.progress;
+  r.label = request.label + " (calibration pilot)";
+  r.sample_cycles =
+      evenlySpaced(cycleAt(std::max(0.0, pilot.duration_s - kPilotSampleSpan_s), dt),
+                   cycleCount(pilot.duration_s, dt), kSampledProblems);
+  const Simulation run = simulate(pilot, r);
+  if (run.problems.empty())
+    throw CalibrationDiverged("equal_compute calibration: its pilot loop (" +
+                              std::to_string(kPilotIterations) +
+                              " iterations per cycle) diverged before its first sample: " +
+                              run.cause);
+  const Calibration calibration = calibrateIterations(c, c.solver, run.problems);
+  iterations = calibration.iterations;
+  nlohmann::json j = toJson(calibration);
+  j["pilot"] = {{"iterations", kPilotIterations},
+                {"duration_s", pilot.duration_s},
+                {"cycles", run.records.size()},
+                {"status", run.diverged ? "diverged" : "ok"}};
+  return j;
+}
+
+Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) {
   const ArmModel& arm = *c.arm;
   const mjModel* m = arm.mj();
   const int nv = arm.nv();
@@ -122,11 +180,11 @@ Simulation simulateUnchecked(const Config& c, bool show_progress, const std::str
   if (b.mode == BudgetMode::WallClock) budget.wall_us = deadline_us = b.wall_us;
   if (b.mode == BudgetMode::EqualCompute) {
     deadline_us = b.wall_us;
-    if (!sim.diverged) {
+    if (request.calibrated_iterations > 0) {
+      budget.iterations = request.calibrated_iterations;
+    } else if (!sim.diverged) {
       try {
-        const Calibration calibration = calibrateIterations(c.solver, ocp, traj, b.wall_us);
-        budget.iterations = calibration.iterations;
-        sim.budget["calibration"] = toJson(calibration);
+        sim.budget["calibration"] = calibrateOnPilot(c, request, budget.iterations);
       } catch (const CalibrationDiverged& e) {
         diverge(0, e.what());
         budget.iterations = 0;  // no count was fitted
@@ -155,10 +213,13 @@ Simulation simulateUnchecked(const Config& c, bool show_progress, const std::str
   Vec u(nv), dx(2 * nv);
   const Vec& lower = arm.torqueLower();
   const Vec& upper = arm.torqueUpper();
-  const bool wall_clock = b.mode == BudgetMode::WallClock;
+  // Both timed modes deliver a late solve's solution a cycle late, as a
+  // real-time driver would (configs/README.md, deadlines).
+  const bool timed = b.mode != BudgetMode::Iterations;
   std::array<long, 5> status_counts{};
   sim.records.reserve(cycles);
-  Progress progress(show_progress, label, c.duration_s);
+  size_t next_sample = 0;
+  Progress progress(request.progress, request.label, c.duration_s);
 
   for (long i = 0; i < cycles && !sim.diverged; ++i) {
     const double t = i * plant_dt;
@@ -169,6 +230,11 @@ Simulation simulateUnchecked(const Config& c, bool show_progress, const std::str
     x.tail(nv) = Eigen::Map<const Vec>(d->qvel, nv);
     ocp.setInitialState(x);
     setNodeTargets(ocp, c.task, t);
+    if (next_sample < request.sample_cycles.size() &&
+        request.sample_cycles[next_sample] == static_cast<size_t>(i)) {
+      sim.problems.push_back({t, x, traj});
+      ++next_sample;
+    }
 
     Stopwatch clock;
     const SolveResult result = solver->solve(ocp, traj, budget);
@@ -178,7 +244,7 @@ Simulation simulateUnchecked(const Config& c, bool show_progress, const std::str
       diverge(i, "the solver returned status diverged");
       break;
     }
-    const bool late = wall_clock && solve_us > b.wall_us;
+    const bool late = timed && solve_us > deadline_us;
     if (!late) deliver();
     u = delivered_u0;
     if (delivered_has_gains) {
@@ -198,12 +264,11 @@ Simulation simulateUnchecked(const Config& c, bool show_progress, const std::str
     }
 
     CycleRecord& r = sim.records.emplace_back();
-    const Target target = targetAt(c.task, t);
     r.t_s = t;
-    r.target_m = target.p;
+    r.target_m = targetAt(c.task, t);
     r.ee_m = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
-    r.tracking_error_mm = 1000 * (r.ee_m - target.p).norm();
-    r.cost = ocp.runningTerms(x, u, target.p, target.active);
+    r.tracking_error_mm = 1000 * (r.ee_m - r.target_m).norm();
+    r.cost = ocp.runningTerms(x, u, r.target_m, runningTrackingWeight(c.ocp.weights, c.task, t));
     r.solve_time_us = solve_us;
     r.iterations = result.iterations;
     r.force_n = pushForceAt(c.disturbance, t);
@@ -224,9 +289,9 @@ Simulation simulateUnchecked(const Config& c, bool show_progress, const std::str
 
 // A MuJoCo error (say its stack overflows in a pile of contacts) is the
 // model's, not the solver's: a failed run naming the model file.
-Simulation simulate(const Config& c, bool show_progress, const std::string& label) {
+Simulation simulate(const Config& c, const SimulationRequest& request) {
   try {
-    return simulateUnchecked(c, show_progress, label);
+    return simulateUnchecked(c, request);
   } catch (const MujocoError& e) {
     throw std::runtime_error("model file " + c.model + ": MuJoCo error during the run: " +
                              e.what());
@@ -238,7 +303,15 @@ Simulation simulate(const Config& c, bool show_progress, const std::string& labe
 RunResult runClosedLoop(const Config& c, const RunOptions& options) {
   Stopwatch wall;
   const std::string label = c.scenario + "/" + c.solver.name;
-  Simulation sim = simulate(c, options.progress, label);
+  const double plant_dt = c.arm->mj()->opt.timestep;
+  SimulationRequest request;
+  request.progress = options.progress;
+  request.label = label;
+  request.sample_cycles = evenlySpaced(0, cycleCount(c.duration_s, plant_dt), kSampledProblems);
+  Simulation sim = simulate(c, request);
+  // After the run, so that its timing does not share the machine with the loop's.
+  nlohmann::json per_iteration_fit = perIterationFit(c, sim.problems);
+  per_iteration_fit["from"] = "post_run";
 
   // Push responses are measured against the same run without the pushes.
   std::vector<CycleRecord> reference;
@@ -246,12 +319,12 @@ RunResult runClosedLoop(const Config& c, const RunOptions& options) {
   if (!c.disturbance.pushes.empty() && !sim.records.empty()) {
     Config nominal = c;
     nominal.disturbance.pushes.clear();
-    if (c.solver.budget.mode == BudgetMode::EqualCompute) {
-      nominal.solver.budget.mode = BudgetMode::Iterations;
-      nominal.solver.budget.iterations = sim.cycle_iterations;
-    }
+    SimulationRequest nominal_request;
+    nominal_request.progress = options.progress;
+    nominal_request.label = label + " (reference without pushes)";
+    nominal_request.calibrated_iterations = sim.cycle_iterations;
     Stopwatch clock;
-    Simulation ref = simulate(nominal, options.progress, label + " (reference without pushes)");
+    Simulation ref = simulate(nominal, nominal_request);
     reference_json = {{"status", ref.diverged ? "diverged" : "ok"},
                       {"cycles", ref.records.size()},
                       {"wall_time_s", clock.us() * 1e-6}};
@@ -259,7 +332,6 @@ RunResult runClosedLoop(const Config& c, const RunOptions& options) {
   }
 
   RunResult run;
-  const double plant_dt = c.arm->mj()->opt.timestep;
   run.metrics = cycleMetrics(c, sim.records, reference, plant_dt);
   run.metrics.update({{"status", sim.diverged ? "diverged" : "ok"},
                       {"solver", c.solver.name},
@@ -271,6 +343,7 @@ RunResult runClosedLoop(const Config& c, const RunOptions& options) {
                       {"warmup", sim.warmup},
                       {"solve_status_counts", sim.status_counts},
                       {"feedback_used", sim.feedback_used},
+                      {"per_iteration_fit", per_iteration_fit},
                       {"build", buildInfo()}});
   if (!reference_json.is_null()) run.metrics["reference_run"] = reference_json;
   if (sim.diverged) {

@@ -26,13 +26,6 @@ double rms(const std::vector<double>& v) {
   return v.empty() ? kNaN : std::sqrt(s / v.size());
 }
 
-// Nearest rank: the smallest value with at least p of the values at or below it.
-double percentile(const std::vector<double>& sorted, double p) {
-  if (sorted.empty()) return kNaN;
-  const double rank = std::ceil(p * sorted.size());
-  return sorted[std::clamp<size_t>(static_cast<size_t>(rank), 1, sorted.size()) - 1];
-}
-
 std::vector<double> sorted(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v;
@@ -44,28 +37,66 @@ double maxOf(const std::vector<double>& v) {
   return v.empty() ? kNaN : *std::max_element(v.begin(), v.end());
 }
 
+// Pushes that overlap or meet, directly or through others, are one
+// disturbance: from the first one's start to the last one's end, with no time
+// between them in which the arm could recover from one alone.
+struct Disturbance {
+  double start_s, end_s;
+  double next_start_s;  // of the first push after it, or the run's end
+};
+
+// Per push (in config order), the disturbance it belongs to.
+std::vector<Disturbance> disturbances(const std::vector<Push>& pushes, double duration_s) {
+  std::vector<size_t> order(pushes.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](size_t a, size_t b) { return pushes[a].start_s < pushes[b].start_s; });
+  std::vector<Disturbance> of(pushes.size());
+  for (size_t first = 0; first < order.size();) {
+    const Push& head = pushes[order[first]];
+    double end_s = head.start_s + head.duration_s;
+    size_t last = first + 1;  // one past the disturbance's last push
+    for (; last < order.size() && pushes[order[last]].start_s <= end_s; ++last)
+      end_s = std::max(end_s, pushes[order[last]].start_s + pushes[order[last]].duration_s);
+    const double next_s = last < order.size() ? pushes[order[last]].start_s : duration_s;
+    for (size_t i = first; i < last; ++i)
+      of[order[i]] = {head.start_s, end_s, next_s};
+    first = last;
+  }
+  return of;
+}
+
 nlohmann::json pushMetrics(const Config& config, const std::vector<CycleRecord>& cycles,
                            const std::vector<CycleRecord>& reference, double dt) {
   nlohmann::json out = nlohmann::json::array();
   const auto& pushes = config.disturbance.pushes;
+  const std::vector<Disturbance> disturbance_of = disturbances(pushes, config.duration_s);
   const size_t n = std::min(cycles.size(), reference.size());
   std::vector<double> deviation(n);
   for (size_t i = 0; i < n; ++i) deviation[i] = 1000 * (cycles[i].ee_m - reference[i].ee_m).norm();
 
-  for (const Push& push : pushes) {
+  for (size_t p = 0; p < pushes.size(); ++p) {
+    const Push& push = pushes[p];
+    const Disturbance& disturbance = disturbance_of[p];
+    // The peak is the push's own, up to the next push's start; the baseline
+    // before it and the recovery after it are its disturbance's.
     const size_t start = std::min(cycleAt(push.start_s, dt), n);
-    const size_t end = std::min(cycleAt(push.start_s + push.duration_s, dt), n);
     double next_start_s = config.duration_s;
     for (const Push& other : pushes)
       if (other.start_s > push.start_s) next_start_s = std::min(next_start_s, other.start_s);
     const size_t limit = std::min(n, cycleAt(next_start_s, dt));
-    const size_t before = std::min(cycleAt(push.start_s - kBaselineWindow_s, dt), start);
+    const size_t first_start = std::min(cycleAt(disturbance.start_s, dt), n);
+    const size_t before =
+        std::min(cycleAt(disturbance.start_s - kBaselineWindow_s, dt), first_start);
+    const size_t end = std::min(cycleAt(disturbance.end_s, dt), n);
+    const size_t recovery_limit = std::min(n, cycleAt(disturbance.next_start_s, dt));
 
     const std::vector<double> deviation_before(deviation.begin() + before,
-                                               deviation.begin() + start);
+                                               deviation.begin() + first_start);
     const std::vector<double> deviation_after(deviation.begin() + start, deviation.begin() + limit);
     std::vector<double> error_before, error_after;
-    for (size_t i = before; i < start; ++i) error_before.push_back(cycles[i].tracking_error_mm);
+    for (size_t i = before; i < first_start; ++i)
+      error_before.push_back(cycles[i].tracking_error_mm);
     for (size_t i = start; i < limit; ++i) error_after.push_back(cycles[i].tracking_error_mm);
     const double floor = rms(deviation_before);
     const double threshold = std::isnan(floor) ? kNaN : std::max(2 * floor, kRecoveryFloor_mm);
@@ -73,7 +104,7 @@ nlohmann::json pushMetrics(const Config& config, const std::vector<CycleRecord>&
     double recovery = kNaN;
     const size_t hold = cycleAt(kRecoveryHold_s, dt);
     size_t below = 0;  // consecutive cycles below the threshold so far
-    for (size_t i = end; i < limit && std::isnan(recovery); ++i) {
+    for (size_t i = end; i < recovery_limit && std::isnan(recovery); ++i) {
       below = deviation[i] < threshold ? below + 1 : 0;
       if (below >= hold || (below > 0 && i + 1 == cycles.size()))
         recovery = (i + 1 - below - end) * dt;
@@ -93,6 +124,12 @@ nlohmann::json pushMetrics(const Config& config, const std::vector<CycleRecord>&
 }
 
 }  // namespace
+
+double percentile(const std::vector<double>& sorted, double p) {
+  if (sorted.empty()) return kNaN;
+  const double rank = std::ceil(p * sorted.size());
+  return sorted[std::clamp<size_t>(static_cast<size_t>(rank), 1, sorted.size()) - 1];
+}
 
 nlohmann::json finiteOrNull(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);

@@ -26,6 +26,10 @@ struct CycleRecord {
 // metrics file never depends on how a writer spells a non-finite value.
 nlohmann::json finiteOrNull(double x);
 
+// Nearest rank: the smallest value of the sorted values with at least a
+// fraction p of them at or below it; NaN when there are none.
+double percentile(const std::vector<double>& sorted, double p);
+
 // tracking_error_mm, running_cost, solve_time_us, iterations_per_cycle,
 // time_per_iteration, deadline_misses, torque_saturation_fraction,
 // scored_window_s, scored_cycles and, for runs with pushes, pushes: each

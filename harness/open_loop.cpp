@@ -52,7 +52,8 @@ nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& s
     std::string divergence;
     if (b.mode == BudgetMode::EqualCompute) {
       try {
-        const Calibration calibration = calibrateIterations(sc, ocp, guess, b.wall_us);
+        const Calibration calibration =
+            calibrateIterations(c, sc, {{t0, ocp.initialState(), guess}});
         budget.iterations = calibration.iterations;
         budget_json["calibration"] = toJson(calibration);
       } catch (const CalibrationDiverged& e) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "harness/closed_loop.h"
 #include "harness_support.h"
 
@@ -12,7 +14,8 @@ using test::shortCircle;
 // What differs between two runs of one config by timing alone (configs/README.md).
 nlohmann::json withoutTiming(nlohmann::json m) {
   for (const char* key :
-       {"solve_time_us", "time_per_iteration", "deadline_misses", "wall_time_s", "build"})
+       {"solve_time_us", "time_per_iteration", "per_iteration_fit", "deadline_misses",
+        "wall_time_s", "build"})
     m.erase(key);
   m["warmup"].erase("elapsed_us");
   m["budget"].erase("calibration");
@@ -114,7 +117,41 @@ TEST(ClosedLoop, FeedbackActsOnLateSolutionsOnly) {
   EXPECT_NE(run(late).cycles.back().ee_m, run(late_fb).cycles.back().ee_m);
 }
 
-TEST(ClosedLoop, EqualComputeRunsItsCalibratedCountDeterministically) {
+// The rms distance (mm) between two runs' end-effectors over cycles [from, to).
+double rmsApart_mm(const RunResult& a, const RunResult& b, size_t from, size_t to) {
+  double squared = 0;
+  for (size_t i = from; i < to; ++i)
+    squared += (a.cycles.at(i).ee_m - b.cycles.at(i).ee_m).squaredNorm();
+  return 1000 * std::sqrt(squared / (to - from));
+}
+
+TEST(ClosedLoop, FeedbackOnALateSolutionActsAsTheOnTimeSolveWould) {
+  // Every solve late (1 us: one DDP iteration, delivered a cycle later), the
+  // plant gets u0 + K0 (x - x0) from the solution at the previous state x0.
+  // K0 = du0*/dx0 (tests/ddp_test.cpp), so to first order that is the torque
+  // of the on-time solve at x, and a push makes x - x0 large. Over the push
+  // and the 0.3 s after it, measured rms distances to the on-time run: 0.005
+  // mm with feedback, 0.31 mm without, 0.61 mm with the sign of K0 (x - x0)
+  // flipped, the bug this catches (the test above sees any change).
+  auto run = [](std::vector<std::string> extra) {
+    extra.insert(extra.begin(),
+                 {"duration_s=1", "task.score_from_s=0", "solver.name=ddp",
+                  "disturbance.pushes=[{\"start_s\": 0.5, \"duration_s\": 0.2, "
+                  "\"force_n\": [0, 30, 0]}]"});
+    return runClosedLoop(loadConfig(kDisturbance, extra));
+  };
+  const RunResult on_time = run({"solver.budget.iterations=1"});
+  const RunResult late = run({"solver.budget.mode=wall_clock", "solver.budget.wall_us=1"});
+  const RunResult late_fb = run(
+      {"solver.budget.mode=wall_clock", "solver.budget.wall_us=1", "solver.feedback=true"});
+  for (const RunResult* r : {&on_time, &late, &late_fb}) ASSERT_EQ(r->metrics["status"], "ok");
+  const double without = rmsApart_mm(late, on_time, 500, 1000);
+  const double with = rmsApart_mm(late_fb, on_time, 500, 1000);
+  EXPECT_GT(without, 0.1) << "the push must make a late solution matter";
+  EXPECT_LT(with, 0.1 * without) << "with feedback " << with << " mm, without " << without;
+}
+
+TEST(ClosedLoop, EqualComputeRunsItsCalibratedCountAsAFixedCountUntilItsFirstLateSolve) {
   const RunResult equal =
       runClosedLoop(shortCircle(0.3, {"task.score_from_s=0", "solver.budget.mode=equal_compute",
                                       "solver.budget.wall_us=300"}));
@@ -127,10 +164,83 @@ TEST(ClosedLoop, EqualComputeRunsItsCalibratedCountDeterministically) {
   EXPECT_EQ(equal.metrics["iterations_per_cycle"]["min"], count);
   EXPECT_EQ(equal.metrics["iterations_per_cycle"]["max"], count);
 
+  // A late solve's solution reaches the plant a cycle late, so the runs part
+  // after the first miss (which cycle that is depends on the machine).
   const RunResult fixed = runClosedLoop(shortCircle(
       0.3, {"task.score_from_s=0", "solver.budget.iterations=" + std::to_string(count)}));
-  for (const char* key : {"tracking_error_mm", "running_cost", "cycles"})
-    EXPECT_EQ(equal.metrics[key], fixed.metrics[key]) << key;
+  ASSERT_EQ(equal.cycles.size(), fixed.cycles.size());
+  size_t i = 0;
+  for (; i < equal.cycles.size(); ++i) {
+    ASSERT_EQ(equal.cycles[i].ee_m, fixed.cycles[i].ee_m) << "cycle " << i;
+    if (equal.cycles[i].deadline_miss) break;
+  }
+  if (i == equal.cycles.size()) {
+    for (const char* key : {"tracking_error_mm", "running_cost", "cycles"})
+      EXPECT_EQ(equal.metrics[key], fixed.metrics[key]) << key;
+  }
+}
+
+TEST(ClosedLoop, EqualComputeDeliversALateSolveACycleLateAsWallClockDoes) {
+  // 1 us: the count is 1 and every solve is late, as with a 1 us wall-clock
+  // budget, whose solves stop after their first iteration.
+  auto run = [](const std::string& mode) {
+    return runClosedLoop(shortCircle(0.3, {"task.score_from_s=0", "solver.budget.mode=" + mode,
+                                           "solver.budget.wall_us=1"}));
+  };
+  const RunResult equal = run("equal_compute"), wall_clock = run("wall_clock");
+  const RunResult on_time = runClosedLoop(
+      shortCircle(0.3, {"task.score_from_s=0", "solver.budget.iterations=1"}));
+  ASSERT_EQ(equal.metrics["budget"]["iterations"], 1);
+  EXPECT_EQ(equal.metrics["deadline_misses"], 300);
+  EXPECT_EQ(wall_clock.metrics["deadline_misses"], 300);
+  EXPECT_EQ(equal.cycles.back().ee_m, wall_clock.cycles.back().ee_m);
+  EXPECT_NE(equal.cycles.back().ee_m, on_time.cycles.back().ee_m);
+}
+
+TEST(ClosedLoop, EqualComputeCalibratesOnAPilotsProblemsAroundTheTaskStart) {
+  // Starts at 2 s: the pilot runs to 2.5 s and is sampled over its last 2 s.
+  const RunResult run =
+      runClosedLoop(shortCircle(2.5, {"solver.budget.mode=equal_compute",
+                                      "solver.budget.wall_us=300"}));
+  ASSERT_EQ(run.metrics["status"], "ok");
+  const nlohmann::json& c = run.metrics["budget"]["calibration"];
+  EXPECT_EQ(c["pilot"]["duration_s"], 2.5);
+  EXPECT_EQ(c["pilot"]["iterations"], c["large_iterations"]);
+  EXPECT_EQ(c["problems"], 100);
+  EXPECT_EQ(c["small_us"].size(), 100);
+  EXPECT_EQ(c["large_us"].size(), 100);
+  EXPECT_DOUBLE_EQ(c["t_s"].front().get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(c["t_s"].back().get<double>(), 2.48);
+  EXPECT_EQ(c["quantile"], 0.99);
+  const int count = c["iterations"];
+  EXPECT_DOUBLE_EQ(c["predicted_us"].get<double>(),
+                   c["intercept_us"].get<double>() + count * c["per_iteration_us"].get<double>());
+  if (count > 1) {
+    EXPECT_LE(c["predicted_us"].get<double>(), 300);
+  }
+  EXPECT_GT(c["intercept_us"].get<double>() + (count + 1) * c["per_iteration_us"].get<double>(),
+            300);
+}
+
+TEST(ClosedLoop, EveryRunFitsItsPerIterationCostOnItsOwnProblemsAfterTheRun) {
+  const RunResult run = runClosedLoop(shortCircle(0.3, {"task.score_from_s=0"}));
+  const nlohmann::json& fit = run.metrics["per_iteration_fit"];
+  EXPECT_EQ(fit["from"], "post_run");
+  EXPECT_EQ(fit["quantile"], 0.5);
+  EXPECT_EQ(fit["problems"], 100);
+  EXPECT_DOUBLE_EQ(fit["t_s"].at(1).get<double>(), 0.003);
+  EXPECT_TRUE(fit["per_iteration_us"].is_number());
+  EXPECT_TRUE(fit["intercept_us"].is_number());
+
+  // The solver diverges on cycle 0's problem, the only one the run reached:
+  // no problem is timed and the fit is null, with the reason.
+  const RunResult diverged =
+      runClosedLoop(shortCircle(2.1, {"solver.params.alpha=1e30", "solver.warmup_iterations=0"}));
+  const nlohmann::json& none = diverged.metrics["per_iteration_fit"];
+  EXPECT_EQ(none["problems"], 0);
+  EXPECT_EQ(none["skipped"], 1);
+  EXPECT_EQ(none["skipped_reason"].get<std::string>().rfind("diverged after", 0), 0);
+  EXPECT_TRUE(none["per_iteration_us"].is_null());
 }
 
 TEST(ClosedLoop, PushResponsesAreMeasuredAgainstTheUndisturbedRun) {

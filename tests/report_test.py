@@ -1,0 +1,78 @@
+#!/usr/bin/python3
+"""Tests of plots/report.py's verdicts on synthetic metrics: the quality column and the
+AGD / DDP cost per iteration."""
+import os
+import sys
+import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plots"))
+import report  # noqa: E402
+
+
+def run(solver, rms, status="ok", mode="iterations", fit=None):
+    m = {"solver": solver, "scenario": "circle", "status": status,
+         "tracking_error_mm": {"rms": rms},
+         "budget": {"mode": mode, "iterations": 8, "wall_us": 1000, "tolerance": 0},
+         "time_per_iteration": {"mean_us": 10.0}}
+    if fit is not None:
+        m["per_iteration_fit"] = {"per_iteration_us": fit[0], "intercept_us": fit[1]}
+    return m
+
+
+class Quality(unittest.TestCase):
+    def test_ipopt_is_the_reference_where_it_ran(self):
+        ipopt, agd = run("ipopt", 70.0), run("agd", 65.0)
+        reference, _ = report.quality_reference({"a": agd, "b": ipopt}, "circle")
+        self.assertIs(reference, ipopt)
+        self.assertEqual(report.quality_text(ipopt, reference), "reference")
+
+    def test_without_ipopt_the_best_finished_run_is_the_reference(self):
+        agd, ddp, gd = run("agd", 99.0), run("ddp", 90.0), run("gd", 10.0, status="diverged")
+        reference, text = report.quality_reference({"a": agd, "b": ddp, "c": gd}, "circle")
+        self.assertIs(reference, ddp)
+        self.assertIn("no Ipopt run", text)
+        self.assertEqual(report.quality_reference({"c": gd}, "circle")[0], None)
+        self.assertEqual(report.quality_text(agd, None), "no reference")
+
+    def test_good_is_within_ten_percent_of_the_references_rms(self):
+        reference = run("ipopt", 100.0)
+        self.assertEqual(report.quality_text(run("agd", 110.0), reference), "good (1.100x)")
+        self.assertEqual(report.quality_text(run("agd", 90.0), reference), "good (0.900x)")
+        self.assertEqual(report.quality_text(run("gd", 110.5), reference), "**poor** (1.105x)")
+
+    def test_a_diverged_run_is_poor_whatever_its_rms(self):
+        reference = run("ipopt", 100.0)
+        self.assertEqual(report.quality_text(run("gd", 50.0, status="diverged"), reference),
+                         "**poor** (diverged)")
+
+
+class IterationCost(unittest.TestCase):
+    calibration = {"per_iteration_us": 8.0, "intercept_us": 5.0, "quantile": 0.99}
+    ddp_calibration = {"per_iteration_us": 32.0, "intercept_us": 4.0, "quantile": 0.99}
+
+    def test_the_ratio_is_of_the_fitted_slopes_with_the_intercepts_beside(self):
+        # Whole-solve times per iteration would give 10 / 10 = 1: the intercepts are overhead.
+        agd, ddp = run("agd", 75.0, fit=(9.0, 8.0)), run("ddp", 74.0, fit=(36.0, 5.0))
+        ratio, lines = report.iteration_ratio(agd, ddp, self.calibration, self.ddp_calibration)
+        self.assertAlmostEqual(ratio, 0.25)
+        self.assertIn("9.00 / 36.00 us/it", lines[0])
+        self.assertIn("intercepts (per solve) 8.0 / 5.0 us", lines[0])
+        self.assertIn("(p99)", lines[1])
+        self.assertIn("overhead included: 1.00", lines[2])
+
+    def test_results_without_a_fit_take_the_calibrations_slopes(self):
+        ratio, lines = report.iteration_ratio(run("agd", 75.0), run("ddp", 74.0),
+                                              {"per_iteration_us": 8.0, "intercept_us": 5.0},
+                                              self.ddp_calibration)
+        self.assertAlmostEqual(ratio, 0.25)
+        self.assertIn("no per_iteration_fit", lines[0])
+        self.assertIn("(p50)", lines[1])  # older calibrations fitted the medians
+
+    def test_the_table_cell_shows_slope_intercept_and_the_whole_solve_mean(self):
+        self.assertEqual(report.iteration_cost_text(run("agd", 75.0, fit=(8.42, 5.1))),
+                         "8.42 + 5.1 (10)")
+        self.assertEqual(report.iteration_cost_text(run("agd", 75.0)), "— (10)")
+
+
+if __name__ == "__main__":
+    unittest.main()
