@@ -22,6 +22,11 @@ RunOutput runCommand(const std::string& config_path, const std::vector<std::stri
   checkOutputPath(result.metrics_path, "--out");
   checkOutputPath(result.time_series_path, "--out's time series");
   const Config config = loadConfig(config_path, overrides);
+  if (progress && config.solver.budget.mode == BudgetMode::WallClock)
+    std::fprintf(stderr,
+                 "mpcbench: wall_clock mode: each cycle's solve also stops after "
+                 "solver.budget.iterations = %d iterations (raise it to let the deadline decide)\n",
+                 config.solver.budget.iterations);
   RunResult run = runClosedLoop(config, RunOptions{progress});
   run.metrics["time_series"] = std::filesystem::path(result.time_series_path).filename().string();
   // The CSV first: a metrics file that exists always has its time series.

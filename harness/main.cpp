@@ -23,6 +23,10 @@ int error(const std::string& what, int code) {
 int main(int argc, char** argv) {
   CLI::App app{"Closed-loop MPC benchmark: AGD, DDP and friends on a torque-controlled arm."};
   app.require_subcommand(1);
+  app.footer(
+      "Every config key, its default and its unit: configs/README.md.\n"
+      "Exit codes: 0 done (a diverged run is a result), 1 a failure producing or writing a "
+      "result, 2 bad input (command line, config, --set, files).");
   std::string config, out;
   std::vector<std::string> overrides, solver_lists;
   auto common = [&](CLI::App* sub) {

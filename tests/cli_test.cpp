@@ -104,6 +104,23 @@ TEST_F(Cli, EverySubcommandHasHelp) {
   EXPECT_EQ(mpcbench("run configs/circle.json --no-such-flag").code, 2);
 }
 
+TEST_F(Cli, HelpNamesTheConfigReferenceAndTheExitCodes) {
+  const Outcome r = mpcbench("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("configs/README.md"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Exit codes: 0 done"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2 bad input"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, WallClockModeSaysTheIterationCapStillApplies) {
+  const Outcome r = mpcbench(
+      "run configs/circle.json --set duration_s=0.01 --set solver.budget.mode=wall_clock "
+      "--set solver.budget.iterations=3 --set solver.warmup_iterations=0 --out " +
+      (dir_ / "wall.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("solver.budget.iterations = 3"), std::string::npos) << r.err;
+}
+
 TEST_F(Cli, SetOverridesReachTheRunAndItsFiles) {
   const fs::path out = dir_ / "run.json";
   const Outcome r = mpcbench(
