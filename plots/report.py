@@ -15,9 +15,10 @@ import argparse
 import glob
 import os
 
+import fidelity
 from common import fail, read_csv, read_json
 
-# The paper's claims and the reference measurements of ../shared/reference/paper-setup.md.
+# The paper's claims and the reference measurements of configs/paper-setup.md.
 PAPER = {
     "agd_iterations": (8, ""),
     "ddp_iterations": (2, " (3 in the recorded data set)"),
@@ -27,8 +28,12 @@ PAPER = {
     "pushes": "compliant, keeps tracking (paper figure 1)",
     "crocoddyl_agd_after_8": 0.42,
     "crocoddyl_ddp_optimum": 0.0777,
+    # The authors' real-robot recordings of an earlier circle (SQP, FDDP).
+    "robot_rms_mm": "84.9 (SQP) and 85.4 (FDDP)",
+    "robot_offset_x_mm": 71,
 }
 COMPARABLE = 0.10  # "comparable": within 10 % of DDP (this report's reading of the claim)
+QUALITY = 0.10  # "good": tracking rms within 10 % of the scenario's reference run
 SPEEDUP_BAND = (3.0, 5.0)  # "about 4x"
 BUSY = 1.25  # a run's mean solve time over its median beyond which the machine was busy
 SOLVERS = ["agd", "gd", "nesterov", "ddp", "ipopt"]
@@ -109,6 +114,38 @@ def status_text(m):
     return f"diverged at {t:.2f} s ({m['divergence']})"
 
 
+def quality_reference(runs, scenario):
+    """(run, description) the scenario's runs are judged against, or (None, why not)."""
+    finished = [m for m in runs.values() if m["scenario"] == scenario and m["status"] == "ok"]
+    ipopt = [m for m in finished if kind(m) == "reference"]
+    if ipopt:
+        return ipopt[0], "Ipopt's run"
+    if not finished:
+        return None, "none (no run finished)"
+    best = min(finished, key=lambda m: m["tracking_error_mm"]["rms"])
+    return best, f"{best['solver']} at {budget_text(best)} (no Ipopt run on this scenario)"
+
+
+def quality_text(m, reference):
+    if reference is None:
+        return "no reference"
+    if m is reference:
+        return "reference"
+    if m["status"] != "ok":
+        return "**poor** (diverged)"
+    ratio = m["tracking_error_mm"]["rms"] / reference["tracking_error_mm"]["rms"]
+    return f"good ({ratio:.3f}x)" if ratio <= 1 + QUALITY else f"**poor** ({ratio:.3f}x)"
+
+
+def iteration_cost_text(m):
+    """The fitted cost per iteration + the per-solve intercept, and the whole-solve mean."""
+    fit = m.get("per_iteration_fit", {})
+    whole = num(m["time_per_iteration"]["mean_us"])
+    if fit.get("per_iteration_us") is None:
+        return f"— ({whole})"
+    return f"{fit['per_iteration_us']:.2f} + {fit['intercept_us']:.1f} ({whole})"
+
+
 def budget_text(m):
     b = m["budget"]
     if kind(m) == "reference":
@@ -132,17 +169,20 @@ def ordered(runs, scenario):
 
 
 def scenario_table(runs, scenario):
+    reference, _ = quality_reference(runs, scenario)
     rows = []
     for m in ordered(runs, scenario):
         e, s = m["tracking_error_mm"], m["solve_time_us"]
         rows.append([m["solver"], budget_text(m), num(e["rms"]), num(e["p95"]), num(e["max"]),
                      num(m["running_cost"]["mean"]), num(s["mean"]), num(s["p99"]),
-                     num(m["iterations_per_cycle"]["mean"]), num(m["time_per_iteration"]["mean_us"]),
+                     num(m["iterations_per_cycle"]["mean"]), iteration_cost_text(m),
                      f"{m['deadline_misses']} of {m['cycles']} (> {m['budget']['deadline_us']:g} us)",
-                     f"{100 * m['torque_saturation_fraction']:.2f} %", status_text(m)])
+                     f"{100 * m['torque_saturation_fraction']:.2f} %", status_text(m),
+                     quality_text(m, reference)])
     return table(["solver", "budget", "tracking rms mm", "p95 mm", "max mm", "running cost mean",
-                  "solve mean us", "solve p99 us", "it/cycle", "us/it", "deadline misses",
-                  "torque saturated", "status"], rows)
+                  "solve mean us", "solve p99 us", "it/cycle",
+                  "us/it: fit + intercept us (solve / it)", "deadline misses", "torque saturated",
+                  "status", "quality"], rows)
 
 
 def push_table(runs):
@@ -195,6 +235,36 @@ def convergence_rows(study):
                           "status"], rows)
 
 
+def iteration_ratio(agd, ddp, cal_agd, cal_ddp):
+    """(AGD / DDP cost per iteration, the lines that show it): the slopes of the paper-budget
+    runs' per_iteration_fit, with their intercepts; then the equal-compute calibrations' and
+    the loop's whole-solve ratio. Results written before per_iteration_fit take the
+    calibrations' slopes."""
+    calibrated = cal_agd["per_iteration_us"] / cal_ddp["per_iteration_us"]
+    loop = agd["time_per_iteration"]["mean_us"] / ddp["time_per_iteration"]["mean_us"]
+    lines = [f"equal-compute calibrations ({quantile_text(cal_agd)}): slopes "
+             f"{cal_agd['per_iteration_us']:.2f} / {cal_ddp['per_iteration_us']:.2f} us/it = "
+             f"{calibrated:.2f}, intercepts {cal_agd['intercept_us']:.1f} / "
+             f"{cal_ddp['intercept_us']:.1f} us",
+             f"whole solve / iterations in the loop, overhead included: {loop:.2f} "
+             f"({agd['time_per_iteration']['mean_us']:.1f} / "
+             f"{ddp['time_per_iteration']['mean_us']:.1f} us)"]
+    fit_agd, fit_ddp = agd.get("per_iteration_fit", {}), ddp.get("per_iteration_fit", {})
+    if fit_agd.get("per_iteration_us") is None or fit_ddp.get("per_iteration_us") is None:
+        return calibrated, [f"**{calibrated:.2f}** from the calibrations: these results have no "
+                            "per_iteration_fit (written before it existed)"] + lines
+    slope = fit_agd["per_iteration_us"] / fit_ddp["per_iteration_us"]
+    return slope, [f"**{slope:.2f}**: slopes of the paper-budget circle runs' per_iteration_fit "
+                   f"{fit_agd['per_iteration_us']:.2f} / {fit_ddp['per_iteration_us']:.2f} us/it, "
+                   f"intercepts (per solve) {fit_agd['intercept_us']:.1f} / "
+                   f"{fit_ddp['intercept_us']:.1f} us"] + lines
+
+
+def quantile_text(calibration):
+    # Calibrations before the p99 rule fitted the medians and recorded no quantile.
+    return f"p{100 * calibration.get('quantile', 0.5):g}"
+
+
 def verdict_comparable(a, b):
     if a is None or b is None:
         return "no data"
@@ -211,20 +281,18 @@ def claims(runs, studies):
                                      ("DDP", cal_ddp, PAPER["ddp_iterations"])):
         n = cal["iterations"]
         rows.append([f"{name} iterations per 1 ms cycle", f"{claim}{note}",
-                     f"{n} (calibrated: {cal['intercept_us']:.1f} us + {cal['per_iteration_us']:.2f} us/it)",
+                     f"{n} (calibrated at {quantile_text(cal)}: {cal['intercept_us']:.1f} us + "
+                     f"{cal['per_iteration_us']:.2f} us/it)",
                      "agrees" if n == claim else f"**differs**: {n}, not {claim}"])
 
     agd, ddp = find(runs, "circle", "agd", "paper"), find(runs, "circle", "ddp", "paper")
-    slope = cal_agd["per_iteration_us"] / cal_ddp["per_iteration_us"]
-    loop = agd["time_per_iteration"]["mean_us"] / ddp["time_per_iteration"]["mean_us"]
+    slope, measured = iteration_ratio(agd, ddp, cal_agd, cal_ddp)
     speedup = 1 / slope
     in_band = SPEEDUP_BAND[0] <= speedup <= SPEEDUP_BAND[1]
     rows.append(["time per iteration, AGD / DDP",
                  f"{PAPER['speedup']}; Crocoddyl + the authors' AGD on a machine like this "
                  f"(paper-setup.md): {PAPER['speedup_crocoddyl']}",
-                 f"{slope:.2f} (calibration slopes {cal_agd['per_iteration_us']:.2f} / "
-                 f"{cal_ddp['per_iteration_us']:.2f} us); {loop:.2f} in the paper-budget circle runs "
-                 f"({agd['time_per_iteration']['mean_us']:.1f} / {ddp['time_per_iteration']['mean_us']:.1f} us)",
+                 "<br>".join(measured),
                  "agrees" if in_band else f"**differs**: AGD is {speedup:.1f}x faster per iteration, not ~4x"])
 
     for label, which in (("paper budgets", "paper"), ("equal compute, 1 ms", "equal")):
@@ -304,7 +372,11 @@ def ocp_note(outdir, runs):
         f"mm at {ddp['budget']['iterations']} iterations per cycle, "
         f"{ddp_eq['tracking_error_mm']['rms']:.2f} mm at {ddp_eq['budget']['iterations']}, and Ipopt "
         f"solved to convergence every cycle gives {ipopt['tracking_error_mm']['rms']:.2f} mm: errors "
-        f"of this size are a property of the paper's OCP on this model, not of a solver.")
+        f"of this size are a property of the paper's OCP on this model, not of a solver. "
+        f"The authors' real-robot recordings of an earlier circle on the same cost structure "
+        f"(r = 0.3 m, N = 10, 500 Hz; configs/paper-setup.md) tracked at "
+        f"{PAPER['robot_rms_mm']} mm rms, about {PAPER['robot_offset_x_mm']} mm in front of the "
+        f"plane: the same trade-off on the robot.")
 
 
 def timing_spread(runs):
@@ -325,8 +397,9 @@ def build_section(runs):
                      f"{b.get('compiler')}, {b.get('build_type')}; CPU {b.get('cpu_model')}, "
                      f"{b.get('cores')} cores")
     if len(builds) > 1:
-        lines.append("- **the runs record different source trees** (mpcbench reads git when it "
-                     "runs: the tree changed during the runs, or a stale run was kept)")
+        lines.append("- **the runs come from different builds** (each binary records the "
+                     "commit and dirty state of the sources it was built from: the tree was "
+                     "rebuilt between the runs, or a stale run was kept)")
     worst, spread = timing_spread(runs)
     busy = ("**the machine was busy during these runs: the timing numbers are not representative**"
             if spread > BUSY else "consistent with a quiet machine")
@@ -357,14 +430,18 @@ def figure_links(outdir, figures):
 
 
 def write_report(outdir):
-    runs, studies = load(outdir)
+    all_runs, studies = load(outdir)
+    # Labelled runs are variants (configs/README.md, `label`): the fidelity section's.
+    runs = {name: m for name, m in all_runs.items() if not m["config"].get("label")}
+    if not runs:
+        fail(f"{outdir}/runs: every run has a label; the main tables need unlabelled runs")
     scenarios = sorted({m["scenario"] for m in runs.values()})
     parts = [
         "# Reproducing \"Accelerated gradient descent for high frequency MPC\"",
         "Written by `plots/report.py` from the result files beside it (`runs/`, `figures/`); "
         "`make reproduce` regenerates everything. The jobs ran in parallel, one per core, so "
         "timing fields also reflect whatever else the machine was running.",
-        "## Machine and build", build_section(runs),
+        "## Machine and build", build_section(all_runs),
         "## The paper's claims and this run",
         f"\"Agrees\" for comparable quantities means within {COMPARABLE:.0%} of DDP; for the "
         f"speed-up, AGD between {SPEEDUP_BAND[0]:g}x and {SPEEDUP_BAND[1]:g}x faster per iteration. "
@@ -372,13 +449,24 @@ def write_report(outdir):
         claims(runs, studies), ocp_note(outdir, runs)]
     for scenario in scenarios:
         window = next(m for m in runs.values() if m["scenario"] == scenario)["scored_window_s"]
+        _, reference = quality_reference(runs, scenario)
         parts += [f"## Scenario `{scenario}`",
-                  f"Scored window {window[0]:g} to {window[1]:g} s; solve times over all cycles.",
+                  f"Scored window {window[0]:g} to {window[1]:g} s; solve times over all cycles. "
+                  "Status \"ok\" only means that the run did not diverge. Quality: \"good\" "
+                  f"when the run finished with a tracking rms within {QUALITY:.0%} of the "
+                  "reference run's (the ratio in brackets), else \"poor\"; the reference is "
+                  "Ipopt solved to convergence every cycle on the same scenario or, without "
+                  "such a run, the finished run with the lowest rms. Here it is "
+                  f"{reference}. us/it: the slope b of the run's `per_iteration_fit` (t = a + b k "
+                  "on 100 of its own problems, timed after the run) + its intercept a, the "
+                  "per-solve overhead; in brackets the whole solve time over the iterations, "
+                  "overhead included.",
                   scenario_table(runs, scenario)]
         if scenario == "disturbance":
             parts += ["Per push: peak deviation from the same run without pushes, and the time "
                       "from the push's end until the deviation stays below its threshold.",
                       push_table(runs)]
+    parts += fidelity.section(all_runs)
     parts.append("## Convergence study (`mpcbench solve`, open loop from u = g(q0))")
     for horizon, study in sorted(study_by_horizon(studies).items()):
         j_star, rows = convergence_rows(study)
@@ -392,7 +480,7 @@ def write_report(outdir):
     with open(path, "w") as f:
         f.write("\n\n".join(parts) + "\n")
     print(f"wrote {path}")
-    return runs, studies
+    return all_runs, studies
 
 
 def headline(runs, studies):
