@@ -121,6 +121,7 @@ int iterationsWithin(const LineFit& fit, double wall_us) {
 nlohmann::json toJson(const Calibration& c) {
   nlohmann::json j = toJson(c.timings);
   j.update({{"quantile", c.fit.quantile},
+            {"headroom", kCalibrationHeadroom},
             {"intercept_us", c.fit.intercept_us},
             {"per_iteration_us", c.fit.per_iteration_us},
             {"iterations", c.iterations},
@@ -143,7 +144,7 @@ Calibration calibrateIterations(const Config& config, const SolverConfig& solver
   }
   c.fit = fitLine(c.timings, kCalibrationQuantile);
   try {
-    c.iterations = iterationsWithin(c.fit, solver.budget.wall_us);
+    c.iterations = iterationsWithin(c.fit, (1 - kCalibrationHeadroom) * solver.budget.wall_us);
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(what + e.what());
   }

@@ -76,12 +76,17 @@ int iterationsWithin(const LineFit& fit, double wall_us);
 // the task's problems are predicted over the budget (of the 100 sampled, the
 // second slowest), where the median would put half of the solves late.
 const double kCalibrationQuantile = 0.99;
+// and the fraction of the budget that p99 may fill: in make reproduce (two
+// jobs on two cores) the loop's own solves measured 6 % slower per iteration
+// than the calibration's (AGD 10.28 against 9.67 us/it), which put 97 % of
+// its cycles over a budget filled to the p99 exactly.
+const double kCalibrationHeadroom = 0.10;
 
 struct Calibration {
   ProblemTimings timings;
   LineFit fit;  // at kCalibrationQuantile
   int iterations = 0;
-  double predicted_us = 0;  // a + b k at that count
+  double predicted_us = 0;  // a + b k at that count, <= (1 - headroom) wall_us
 };
 nlohmann::json toJson(const Calibration& c);
 

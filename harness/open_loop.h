@@ -12,10 +12,9 @@
 namespace mpc {
 
 // The problem is the paper's initial condition: x0 = (initial_q, 0), u = g(q0)
-// on every node, node k tracking the circle at t0 + k dt with t0 =
-// task.start_s: the circle's start p_des with tracking active, the problem
-// behind the costs paper-setup.md quotes (Crocoddyl's DDP optimum 0.0777 on
-// the authors' model; 0.0842 on this one).
+// on every node, the nodes set by the task's schedule at t0 = task.start_s
+// (the first cycle of the circle), the problem behind the costs
+// configs/paper-setup.md quotes for Crocoddyl's DDP and the authors' AGD.
 
 struct OpenLoopProblem {
   double t0_s;

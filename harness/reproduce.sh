@@ -53,9 +53,7 @@ plot running_cost.py agd="$runs/circle-agd.csv" ddp="$runs/circle-ddp.csv" --out
 plot ee_position.py agd="$runs/circle-agd.csv" ddp="$runs/circle-ddp.csv" \
   ipopt="$runs/circle-ipopt.csv" --out "$figs/ee_position"
 plot convergence.py "$runs/solve-n5.json" "$runs/solve-n20.json" --out "$figs/convergence"
-plot solver_bars.py --paper "$runs"/circle-{agd,gd,nesterov,ddp}.json \
-  --equal "$runs"/circle-{agd,gd,nesterov,ddp}-equal.json --reference "$runs/circle-ipopt.json" \
-  --out "$figs/solver_bars"
+plot solver_bars.py "$runs"/circle-*.json --scenario circle --out "$figs/solver_bars"
 
 plot report.py "$outdir" --reference results/reference
 echo "reproduce: report at $outdir/REPORT.md"

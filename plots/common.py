@@ -13,6 +13,28 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 SOLVER_COLORS = {"agd": "tab:orange", "gd": "tab:green", "nesterov": "tab:purple",
                  "ddp": "tab:blue", "ipopt": "black"}
+# The order of the paper's solvers in tables and legends; any other solver a
+# result file holds follows them, by name.
+SOLVER_ORDER = ["agd", "gd", "nesterov", "ddp", "ipopt"]
+OTHER_COLORS = ["tab:red", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
+
+
+def solver_order(names):
+    """The names (from result files) in SOLVER_ORDER, then the rest sorted."""
+    names = set(names)
+    return [s for s in SOLVER_ORDER if s in names] + sorted(names - set(SOLVER_ORDER))
+
+
+def solver_color(name):
+    """A solver's colour: the paper's solvers fixed, others from a spare palette by name."""
+    if name in SOLVER_COLORS:
+        return SOLVER_COLORS[name]
+    return OTHER_COLORS[sum(map(ord, name)) % len(OTHER_COLORS)]
+
+
+def study_solvers(study):
+    """The solvers of a `mpcbench solve` study, in solver_order."""
+    return solver_order(k for k, v in study.items() if isinstance(v, dict) and "iterations" in v)
 
 
 def fail(message):

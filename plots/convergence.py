@@ -9,9 +9,8 @@ panels per file, so several horizons compare at a glance. Gaps at or below
 """
 import argparse
 
-from common import SOLVER_COLORS, fail, plt, read_json, save
+from common import fail, plt, read_json, save, solver_color, study_solvers
 
-SOLVERS = ["agd", "gd", "nesterov", "ddp", "ipopt"]
 FLOOR = 1e-16
 
 
@@ -39,15 +38,13 @@ def main():
         j_star, source = optimum(study, path)
         horizon = study.get("config", {}).get("ocp", {}).get("horizon", "?")
         dt = study.get("config", {}).get("ocp", {}).get("dt_s", "?")
-        for name in SOLVERS:
-            if name not in study:
-                continue
+        for name in study_solvers(study):
             iterations = study[name]["iterations"]
             gap = [max((it["cost"] - j_star) / abs(j_star), FLOOR) for it in iterations]
             k = list(range(1, len(gap) + 1))
             t_ms = [it["elapsed_us"] * 1e-3 for it in iterations]
-            row[0].loglog(k, gap, label=name, color=SOLVER_COLORS[name])
-            row[1].loglog(t_ms, gap, label=name, color=SOLVER_COLORS[name])
+            row[0].loglog(k, gap, label=name, color=solver_color(name))
+            row[1].loglog(t_ms, gap, label=name, color=solver_color(name))
         row[0].set_xlabel("iteration")
         row[1].set_xlabel("wall time (ms)")
         for ax in row:

@@ -5,7 +5,7 @@ Usage: ee_position.py LABEL=RUN.csv [...] --out OUT_STEM
 The target is the first run's. A run labelled ipopt (solved to convergence
 every cycle: the ideal reference) is drawn wide and pale, under the others.
 """
-from common import SOLVER_COLORS, labelled_csvs, plt, runs_parser, save
+from common import labelled_csvs, plt, runs_parser, save, solver_color
 
 COLUMNS = [f"{kind}_{axis}_m" for kind in ("ee", "target") for axis in "xyz"]
 
@@ -24,7 +24,7 @@ def main():
                 style = dict(lw=4, alpha=0.3, color="black", zorder=1,
                              label="ipopt (converged every cycle)")
             else:
-                style = dict(lw=0.9, color=SOLVER_COLORS.get(label), zorder=2, label=label)
+                style = dict(lw=0.9, color=solver_color(label), zorder=2, label=label)
             ax.plot(ts["t_s"], ts[f"ee_{axis}_m"], **style)
         ax.set_ylabel(f"{axis} (m)")
         ax.grid(True, alpha=0.3)

@@ -93,8 +93,8 @@ def _run(runs, scenario, solver, label):
 def _per_iteration_us(m):
     """The run's per-iteration slope when it has one, else its mean time per iteration."""
     fit = m.get("per_iteration_fit")
-    if isinstance(fit, dict) and fit.get("slope_us") is not None:
-        return fit["slope_us"]
+    if isinstance(fit, dict) and fit.get("per_iteration_us") is not None:
+        return fit["per_iteration_us"]
     return m["time_per_iteration"]["mean_us"]
 
 

@@ -5,7 +5,7 @@ Usage: path_under_pushes.py LABEL=RUN.csv [LABEL=RUN.csv ...] --out OUT_STEM
 The path is drawn thick while a push acts; each push is numbered where it
 starts, and listed (time, force) under the plot, as read from the CSV.
 """
-from common import SOLVER_COLORS, fail, labelled_csvs, plt, runs_parser, save
+from common import fail, labelled_csvs, plt, runs_parser, save, solver_color
 
 COLUMNS = [f"{kind}_{axis}_m" for kind in ("ee", "target") for axis in "xyz"] + \
     ["force_x_n", "force_y_n", "force_z_n"]
@@ -39,7 +39,7 @@ def main():
         ts = runs[0][1]
         ax.plot(ts[f"target_{h}_m"], ts[f"target_{v}_m"], "k--", lw=1, label="target circle")
         for label, ts in runs:
-            color = SOLVER_COLORS.get(label)
+            color = solver_color(label)
             ax.plot(ts[f"ee_{h}_m"], ts[f"ee_{v}_m"], lw=0.7, color=color, label=label)
             for n, (first, last, _) in enumerate(pushes(ts), 1):
                 ax.plot(ts[f"ee_{h}_m"][first:last + 1], ts[f"ee_{v}_m"][first:last + 1], lw=3,

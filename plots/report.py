@@ -16,7 +16,7 @@ import glob
 import os
 
 import fidelity
-from common import fail, read_csv, read_json
+from common import fail, read_csv, read_json, solver_order, study_solvers
 
 # The paper's claims and the reference measurements of configs/paper-setup.md.
 PAPER = {
@@ -36,7 +36,6 @@ COMPARABLE = 0.10  # "comparable": within 10 % of DDP (this report's reading of 
 QUALITY = 0.10  # "good": tracking rms within 10 % of the scenario's reference run
 SPEEDUP_BAND = (3.0, 5.0)  # "about 4x"
 BUSY = 1.25  # a run's mean solve time over its median beyond which the machine was busy
-SOLVERS = ["agd", "gd", "nesterov", "ddp", "ipopt"]
 FIGURES = [
     ("path_under_pushes", "Figure 1: end-effector path under the pushes, AGD and DDP (paper budgets)"),
     ("running_cost", "Figure 2: running cost over the scored window, AGD and DDP (paper budgets)"),
@@ -103,6 +102,10 @@ def num(x, digits=4):
     return f"{x:.{digits}g}"
 
 
+def percent(fraction):
+    return "—" if fraction is None else f"{100 * fraction:.2f} %"
+
+
 def ratio_text(a, b):
     return "—" if a is None or b in (None, 0) else f"{a / b:.3f}"
 
@@ -164,8 +167,8 @@ def table(header, rows):
 def ordered(runs, scenario):
     order = {"paper": 0, "equal": 1, "reference": 2}
     chosen = [m for m in runs.values() if m["scenario"] == scenario]
-    return sorted(chosen, key=lambda m: (order[kind(m)], SOLVERS.index(m["solver"])
-                                         if m["solver"] in SOLVERS else len(SOLVERS)))
+    solvers = solver_order(m["solver"] for m in chosen)
+    return sorted(chosen, key=lambda m: (order[kind(m)], solvers.index(m["solver"])))
 
 
 def scenario_table(runs, scenario):
@@ -177,7 +180,7 @@ def scenario_table(runs, scenario):
                      num(m["running_cost"]["mean"]), num(s["mean"]), num(s["p99"]),
                      num(m["iterations_per_cycle"]["mean"]), iteration_cost_text(m),
                      f"{m['deadline_misses']} of {m['cycles']} (> {m['budget']['deadline_us']:g} us)",
-                     f"{100 * m['torque_saturation_fraction']:.2f} %", status_text(m),
+                     percent(m["torque_saturation_fraction"]), status_text(m),
                      quality_text(m, reference)])
     return table(["solver", "budget", "tracking rms mm", "p95 mm", "max mm", "running cost mean",
                   "solve mean us", "solve p99 us", "it/cycle",
@@ -220,9 +223,7 @@ def first_reaching(iterations, j_star, target):
 def convergence_rows(study):
     j_star = study["ipopt"]["final_cost"]
     rows = []
-    for name in SOLVERS:
-        if name not in study:
-            continue
+    for name in study_solvers(study):
         s = study[name]
         its = s["iterations"]
         best = min(range(len(its)), key=lambda k: its[k]["cost"])
@@ -291,7 +292,7 @@ def claims(runs, studies):
     in_band = SPEEDUP_BAND[0] <= speedup <= SPEEDUP_BAND[1]
     rows.append(["time per iteration, AGD / DDP",
                  f"{PAPER['speedup']}; Crocoddyl + the authors' AGD on a machine like this "
-                 f"(paper-setup.md): {PAPER['speedup_crocoddyl']}",
+                 f"(configs/paper-setup.md): {PAPER['speedup_crocoddyl']}",
                  "<br>".join(measured),
                  "agrees" if in_band else f"**differs**: AGD is {speedup:.1f}x faster per iteration, not ~4x"])
 
@@ -331,7 +332,8 @@ def claims(runs, studies):
         after8 = gap(agd_its[min(8, len(agd_its)) - 1]["cost"], j_star)
         dt = study["config"]["ocp"]["dt_s"]
         rows.append([f"convergence study, N = {horizon}, dt = {dt:g} s",
-                     f"no open-loop study in the paper; the authors' AGD (paper-setup.md, N = 5): "
+                     "no open-loop study in the paper; the authors' AGD "
+                     f"(configs/paper-setup.md, N = 5): "
                      f"cost {PAPER['crocoddyl_agd_after_8']} after 8 it vs DDP's optimum "
                      f"{PAPER['crocoddyl_ddp_optimum']}",
                      f"J* = {j_star:.6g} (Ipopt). DDP's gap after 2 it: {target:.2g}; AGD's after 8: "
@@ -490,7 +492,7 @@ def headline(runs, studies):
         values[(name, "tracking rms mm")] = m["tracking_error_mm"]["rms"]
         values[(name, "solve mean us")] = m["solve_time_us"]["mean"]
     for name, study in studies.items():
-        for solver in SOLVERS:
+        for solver in study_solvers(study):
             if solver in study:
                 s = study[solver]
                 values[(name, f"{solver} final cost")] = s["final_cost"]

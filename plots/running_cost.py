@@ -5,7 +5,7 @@ Usage: running_cost.py LABEL=RUN.csv [...] --from 2 --to 17 --out OUT_STEM
 Top: each run's running cost l(x, u) on the measured state and applied
 torque (window mean in the legend). Bottom: each run minus the first one.
 """
-from common import SOLVER_COLORS, fail, labelled_csvs, plt, runs_parser, save
+from common import fail, labelled_csvs, plt, runs_parser, save, solver_color
 
 
 def main():
@@ -25,7 +25,7 @@ def main():
                                       gridspec_kw={"height_ratios": [2, 1]})
     first_label, _, first_cost = windows[0]
     for label, t, cost in windows:
-        color = SOLVER_COLORS.get(label)
+        color = solver_color(label)
         top.plot(t, cost, lw=0.9, color=color, label=f"{label} (mean {sum(cost) / len(cost):.4g})")
         if label != first_label:
             if len(cost) != len(first_cost):

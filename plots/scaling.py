@@ -19,9 +19,9 @@ import numpy as np
 from matplotlib.lines import Line2D
 from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
-from common import SOLVER_COLORS, fail, iteration_benchmarks, plt, read_json, real_time_us, save
+from common import (fail, iteration_benchmarks, plt, read_json, real_time_us, save, solver_color,
+                    solver_order)
 
-SOLVERS = ["agd", "gd", "nesterov", "ddp"]
 
 
 def iteration_times(doc, path):
@@ -50,7 +50,7 @@ def main():
     args = parser.parse_args()
     doc = read_json(args.microbench)
     times, errors = iteration_times(doc, args.microbench)
-    solvers = [s for s in SOLVERS if s in times] + sorted(s for s in times if s not in SOLVERS)
+    solvers = solver_order(times)
     all_ns = sorted({n for s in solvers for n in times[s]} | {n for _, n in errors})
 
     load = doc.get("context", {}).get("load_avg")
@@ -69,7 +69,7 @@ def main():
                         f"{'x' if (s, n) in errors else '-':>9}" for n in all_ns)
         ratio = f"{ts[-1] / ts[0]:.1f} (N={ns[-1]}/N={ns[0]})" if len(ns) > 1 else "-"
         print(f"  {s:<9}{cells}{k:>8.2f}   {ratio}")
-        color = SOLVER_COLORS.get(s)
+        color = solver_color(s)
         ax.loglog(ns, ts, "o", color=color)
         if math.isnan(k):
             fitted = f"no slope: N={ns[0]} only"

@@ -1,41 +1,52 @@
 #!/usr/bin/python3
 """Figure 5: tracking error and solve time per solver, paper budgets beside equal compute.
 
-Usage: solver_bars.py --paper RUN.json [...] [--equal RUN.json ...] [--reference RUN.json]
-                      --out OUT_STEM
-Each RUN.json is a metrics file of `mpcbench run`; solve times are medians
-(robust to the odd preempted solve). Bars are labelled with the
-iterations per cycle; a diverged run's bar is marked with the time it
-diverged (its metrics cover the cycles before). --reference (e.g. Ipopt
-solved to convergence every cycle) is drawn as a line on the tracking panel.
+Usage: solver_bars.py RUN.json [...] --scenario NAME --out OUT_STEM
+Each RUN.json is a metrics file of `mpcbench run`; the figure takes every
+unlabelled run of the scenario (labelled runs are variants), whatever its
+solver: a fixed iteration count is the paper budget, equal_compute the
+equal-compute bar, Ipopt the reference (solved to convergence every cycle,
+drawn as a line on the tracking panel). Solve times are medians (robust to
+the odd preempted solve). Bars are labelled with the iterations per cycle;
+a diverged run's bar is marked with the time it diverged (its metrics cover
+the cycles before).
 """
 import argparse
 
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from common import SOLVER_COLORS, fail, plt, read_json, save
+from common import fail, plt, read_json, save, solver_color, solver_order
 
 
-def by_solver(paths):
-    runs = {}
+def classify(paths, scenario):
+    """({solver: paper-budget run}, {solver: equal-compute run}, the Ipopt run or None)."""
+    paper, equal, reference = {}, {}, None
     for path in paths:
         m = read_json(path)
         if "solver" not in m or "tracking_error_mm" not in m:
             fail(f"{path}: not a metrics file of `mpcbench run`")
-        runs[m["solver"]] = m
-    return runs
+        if m["scenario"] != scenario or m["config"].get("label"):
+            continue
+        if m["solver"] == "ipopt":
+            reference = m
+        elif m["budget"]["mode"] == "equal_compute":
+            equal[m["solver"]] = m
+        elif m["budget"]["mode"] == "iterations":
+            paper[m["solver"]] = m
+    if not paper and not equal:
+        fail(f"no unlabelled run of scenario {scenario} among the files given")
+    return paper, equal, reference
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--paper", nargs="+", required=True)
-    parser.add_argument("--equal", nargs="*", default=[])
-    parser.add_argument("--reference")
+    parser.add_argument("runs", nargs="+")
+    parser.add_argument("--scenario", required=True)
     parser.add_argument("--out", required=True)
     args = parser.parse_args()
-    paper, equal = by_solver(args.paper), by_solver(args.equal)
-    solvers = list(paper) + [s for s in equal if s not in paper]
+    paper, equal, ref = classify(args.runs, args.scenario)
+    solvers = solver_order(list(paper) + list(equal))
 
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.8))
     width = 0.38
@@ -45,7 +56,7 @@ def main():
         for solver in (s for s in solvers if s in runs):
             m = runs[solver]
             x = solvers.index(solver) + offset
-            style = dict(color=SOLVER_COLORS.get(solver, "gray"), hatch=hatch, edgecolor="white")
+            style = dict(color=solver_color(solver), hatch=hatch, edgecolor="white")
             values = (m["tracking_error_mm"]["rms"], m["solve_time_us"]["p50"])
             for ax, value in zip(axes, values):
                 if value is None:
@@ -58,8 +69,7 @@ def main():
                 ax.annotate(note, (x, value), ha="center", va="bottom", fontsize=7)
     handles = [Patch(facecolor="gray", hatch=hatch, edgecolor="white", label=label)
                for _, runs, label, hatch in budgets if runs]
-    if args.reference:
-        ref = read_json(args.reference)
+    if ref is not None:
         rms = ref["tracking_error_mm"]["rms"]
         axes[0].axhline(rms, color="black", lw=0.8, ls="--")
         handles.append(Line2D([], [], color="black", lw=0.8, ls="--",

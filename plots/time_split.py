@@ -16,9 +16,8 @@ import re
 
 from matplotlib.lines import Line2D
 
-from common import fail, iteration_benchmarks, plt, read_json, real_time_us, save
+from common import fail, iteration_benchmarks, plt, read_json, real_time_us, save, solver_order
 
-SOLVERS = ["agd", "gd", "nesterov", "ddp"]
 HORIZONS = [5, 80]
 PARTS = [("derivatives_us", "derivatives (calcDiff / gradient)", "tab:red"),
          ("algebra_us", "algebra (backward pass, update)", "tab:gray"),
@@ -51,8 +50,7 @@ def main():
     print(f"{'solver':<9}{'N':>4}{'deriv us':>10}{'algebra us':>12}{'rollout us':>12}"
           f"{'sum us':>9}{'median us':>11}   shares (d/a/r)")
     for ax, n in zip(axes[0], horizons):
-        present = [s for s in SOLVERS if (s, n) in data or (s, n) in errors]
-        present += sorted({s for s, m in list(data) + list(errors) if m == n} - set(SOLVERS))
+        present = solver_order(s for s, m in list(data) + list(errors) if m == n)
         zero = dict.fromkeys([c for c, _, _ in PARTS] + ["total"], 0.0)
         row = {s: data.get((s, n), zero) for s in present}
         bottoms = [0.0] * len(present)

@@ -212,14 +212,16 @@ TEST(ClosedLoop, EqualComputeCalibratesOnAPilotsProblemsAroundTheTaskStart) {
   EXPECT_DOUBLE_EQ(c["t_s"].front().get<double>(), 0.5);
   EXPECT_DOUBLE_EQ(c["t_s"].back().get<double>(), 2.48);
   EXPECT_EQ(c["quantile"], 0.99);
+  EXPECT_EQ(c["headroom"], 0.1);
   const int count = c["iterations"];
   EXPECT_DOUBLE_EQ(c["predicted_us"].get<double>(),
                    c["intercept_us"].get<double>() + count * c["per_iteration_us"].get<double>());
+  // The p99 fills at most 90 % of the budget, and one more iteration would overfill it.
   if (count > 1) {
-    EXPECT_LE(c["predicted_us"].get<double>(), 300);
+    EXPECT_LE(c["predicted_us"].get<double>(), 0.9 * 300);
   }
   EXPECT_GT(c["intercept_us"].get<double>() + (count + 1) * c["per_iteration_us"].get<double>(),
-            300);
+            0.9 * 300);
 }
 
 TEST(ClosedLoop, EveryRunFitsItsPerIterationCostOnItsOwnProblemsAfterTheRun) {

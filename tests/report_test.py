@@ -6,11 +6,13 @@ import sys
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plots"))
+import fidelity  # noqa: E402
 import report  # noqa: E402
+import solver_bars  # noqa: E402
 
 
 def run(solver, rms, status="ok", mode="iterations", fit=None):
-    m = {"solver": solver, "scenario": "circle", "status": status,
+    m = {"solver": solver, "scenario": "circle", "status": status, "config": {"label": ""},
          "tracking_error_mm": {"rms": rms},
          "budget": {"mode": mode, "iterations": 8, "wall_us": 1000, "tolerance": 0},
          "time_per_iteration": {"mean_us": 10.0}}
@@ -72,6 +74,58 @@ class IterationCost(unittest.TestCase):
         self.assertEqual(report.iteration_cost_text(run("agd", 75.0, fit=(8.42, 5.1))),
                          "8.42 + 5.1 (10)")
         self.assertEqual(report.iteration_cost_text(run("agd", 75.0)), "— (10)")
+
+
+
+class SolversComeFromTheResultFiles(unittest.TestCase):
+    def test_a_new_solver_is_ordered_after_the_papers_in_the_tables(self):
+        runs = {n: run(n, 70.0) for n in ("agd-al", "ddp", "agd")}
+        self.assertEqual([m["solver"] for m in report.ordered(runs, "circle")],
+                         ["agd", "ddp", "agd-al"])
+
+    def test_the_bar_figure_takes_every_unlabelled_run_of_its_scenario(self):
+        import json
+        import tempfile
+        variant = run("agd", 40.0)
+        variant["config"]["label"] = "suite-v1"
+        other = run("ddp", 60.0)
+        other["scenario"] = "disturbance"
+        docs = [run("agd-al", 50.0), run("agd", 45.0, mode="equal_compute"), run("ipopt", 44.0),
+                variant, other]
+        with tempfile.TemporaryDirectory() as d:
+            paths = []
+            for i, doc in enumerate(docs):
+                paths.append(os.path.join(d, f"{i}.json"))
+                with open(paths[-1], "w") as f:
+                    json.dump(doc, f)
+            paper, equal, reference = solver_bars.classify(paths, "circle")
+        self.assertEqual(list(paper), ["agd-al"])
+        self.assertEqual(list(equal), ["agd"])
+        self.assertEqual(reference["solver"], "ipopt")
+
+
+class Fidelity(unittest.TestCase):
+    def run_with(self, solver, label, rms, model="iiwa14_authors.xml"):
+        m = run(solver, rms)
+        m["config"] = {"label": label, "model": "/x/problems/models/" + model, "ee_site": "ee",
+                       "ocp": {"horizon": 5, "weights": {"state_reg_terminal": 0.0004}},
+                       "solver": {"params": {"adam_eps": 1e-8}}}
+        m.update(plant_timestep_s=0.001, scored_window_s=[2.0, 17.0],
+                 running_cost={"mean": rms / 100}, warmup={"cost": 0.005})
+        return m
+
+    def test_values_come_from_the_run_and_variants_sit_beside_the_main_runs(self):
+        runs = {"a": self.run_with("agd", "", 41.6), "d": self.run_with("ddp", "", 41.8),
+                "old": self.run_with("agd", "suite-v1", 75.7, "iiwa14.xml")}
+        text = "\n\n".join(fidelity.section(runs))
+        self.assertIn("| dynamics model | iiwa14_authors.xml | authors' code |", text)
+        self.assertIn("| state regularisation weight, terminal (0.01 dt) | 0.0004 |", text)
+        self.assertIn("| ADAM epsilon (theirs: none) | 1e-08 | suite |", text)
+        self.assertIn("| tracking rms, circle, agd (mm) | 75.7 | 41.6 |", text)
+        self.assertIn("| tracking rms, circle, ddp (mm) | — | 41.8 |", text)
+
+    def test_no_section_without_the_main_agd_run(self):
+        self.assertEqual(fidelity.section({"old": self.run_with("agd", "suite-v1", 75.7)}), [])
 
 
 if __name__ == "__main__":
