@@ -36,6 +36,9 @@ COMPARABLE = 0.10  # "comparable": within 10 % of DDP (this report's reading of 
 QUALITY = 0.10  # "good": tracking rms within 10 % of the scenario's reference run
 SPEEDUP_BAND = (3.0, 5.0)  # "about 4x"
 BUSY = 1.25  # a run's mean solve time over its median beyond which the machine was busy
+# An equal-compute run's calibration slope over its own post-run slope beyond 1 +- DRIFT:
+# the machine ran at another speed while calibrating than while looping.
+DRIFT = 0.15
 FIGURES = [
     ("path_under_pushes", "Figure 1: end-effector path under the pushes, AGD and DDP (paper budgets)"),
     ("running_cost", "Figure 2: running cost over the scored window, AGD and DDP (paper budgets)"),
@@ -278,12 +281,19 @@ def claims(runs, studies):
     rows = []
     agd_eq, ddp_eq = find(runs, "circle", "agd", "equal"), find(runs, "circle", "ddp", "equal")
     cal_agd, cal_ddp = agd_eq["budget"]["calibration"], ddp_eq["budget"]["calibration"]
-    for name, cal, (claim, note) in (("AGD", cal_agd, PAPER["agd_iterations"]),
-                                     ("DDP", cal_ddp, PAPER["ddp_iterations"])):
+    for name, run, (claim, note) in (("AGD", agd_eq, PAPER["agd_iterations"]),
+                                     ("DDP", ddp_eq, PAPER["ddp_iterations"])):
+        cal = run["budget"]["calibration"]
         n = cal["iterations"]
+        drift = calibration_drift(run)
+        drift_text = "" if drift is None else (
+            f"; the run's own post-run slope {run['per_iteration_fit']['per_iteration_us']:.2f} "
+            f"us/it, calibration / post-run {drift:.2f}"
+            + ("" if abs(drift - 1) <= DRIFT else ": **the machine's speed changed between the "
+               "calibration and the loop**"))
         rows.append([f"{name} iterations per 1 ms cycle", f"{claim}{note}",
                      f"{n} (calibrated at {quantile_text(cal)}: {cal['intercept_us']:.1f} us + "
-                     f"{cal['per_iteration_us']:.2f} us/it)",
+                     f"{cal['per_iteration_us']:.2f} us/it{drift_text})",
                      "agrees" if n == claim else f"**differs**: {n}, not {claim}"])
 
     agd, ddp = find(runs, "circle", "agd", "paper"), find(runs, "circle", "ddp", "paper")
@@ -381,6 +391,15 @@ def ocp_note(outdir, runs):
         f"plane: the same trade-off on the robot.")
 
 
+def calibration_drift(m):
+    """An equal-compute run's calibration slope over its post-run slope, or None."""
+    cal = m["budget"].get("calibration", {})
+    fit = m.get("per_iteration_fit", {})
+    if cal.get("per_iteration_us") is None or not fit.get("per_iteration_us"):
+        return None
+    return cal["per_iteration_us"] / fit["per_iteration_us"]
+
+
 def timing_spread(runs):
     """(run, its mean over median solve time): the largest among the runs with status ok."""
     spread = {name: m["solve_time_us"]["mean"] / m["solve_time_us"]["p50"]
@@ -408,6 +427,18 @@ def build_section(runs):
     lines.append(f"- timing check: over the runs that finished, a run's mean solve time over its "
                  f"median is at most {spread:.2f} (`{worst}`; preempted solves make it grow), "
                  f"{busy} (threshold {BUSY:g})")
+    drifts = {name: calibration_drift(m) for name, m in sorted(runs.items())
+              if m["budget"]["mode"] == "equal_compute"}
+    drifts = {name: d for name, d in drifts.items() if d is not None}
+    if drifts:
+        off = [name for name, d in drifts.items() if abs(d - 1) > DRIFT]
+        lines.append("- calibration check: each equal-compute run's calibration slope over the "
+                     "slope of its own problems timed after the run: "
+                     + ", ".join(f"`{name}` {d:.2f}" for name, d in drifts.items())
+                     + (f"; **outside 1 ± {DRIFT:g} for {', '.join(off)}: the machine's speed "
+                        "changed between the calibration and the loop, so those counts are not "
+                        "what the budget holds on a steady machine**" if off else
+                        f"; all within 1 ± {DRIFT:g}"))
     return "\n".join(lines)
 
 
