@@ -14,6 +14,25 @@ add_compile_options(-Wall -Wextra)
 if(MPC_WERROR)
   add_compile_options(-Werror)
 endif()
+# Sanitizer builds (make test-asan, make fuzz) instrument every target of the
+# suite; MuJoCo, Ipopt and the C++ runtime come from Debian uninstrumented.
+set(MPC_SANITIZE "" CACHE STRING "Sanitizers for -fsanitize=, e.g. address,undefined")
+option(MPC_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
+if(MPC_SANITIZE)
+  # No recovery: a UBSan finding ends the process, so the test that hit it fails.
+  add_compile_options(-fsanitize=${MPC_SANITIZE} -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${MPC_SANITIZE})
+  # GCC 12's sanitizer instrumentation makes -Wmaybe-uninitialized misfire
+  # inside libstdc++ (std::regex, std::function); the Release build keeps it.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
+endif()
+if(MPC_FUZZ)
+  # libFuzzer's coverage feedback from the whole suite, not just the targets.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(MPC_NATIVE)
   # Without AVX-512: GCC 12 reports false maybe-uninitialized warnings inside
   # Eigen's AVX-512 kernels, and the 7x7 and 14x14 blocks here gain nothing from it.
@@ -27,6 +46,9 @@ find_package(CLI11 2 REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(GTest REQUIRED)
 find_package(PkgConfig REQUIRED)
+# mpcbench render: an OpenGL context without a display for MuJoCo's renderer
+# (which loads OpenGL itself at run time; libmujoco links no GL).
+find_package(OpenGL REQUIRED COMPONENTS EGL)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 # The dependency order is harness -> solvers -> problems.
@@ -43,7 +65,7 @@ target_link_libraries(mpc_solvers PUBLIC mpc_problems nlohmann_json::nlohmann_js
 file(GLOB HARNESS_SOURCES CONFIGURE_DEPENDS harness/*.cpp)
 list(REMOVE_ITEM HARNESS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/harness/main.cpp)
 add_library(mpc_harness STATIC ${HARNESS_SOURCES})
-target_link_libraries(mpc_harness PUBLIC mpc_solvers)
+target_link_libraries(mpc_harness PUBLIC mpc_solvers PRIVATE OpenGL::EGL)
 target_compile_definitions(mpc_harness PUBLIC
   MPC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" MPC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 # The commit and dirty state of the sources as built, for harness/build_info.cpp:
@@ -66,10 +88,23 @@ file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS harness/bench/*.cpp)
 add_executable(microbench ${BENCH_SOURCES})
 target_link_libraries(microbench PRIVATE mpc_harness benchmark::benchmark)
 
+# What the fuzz targets feed the loaders; the unit tests replay the committed
+# corpora through it (tests/fuzz/inputs.h).
+add_library(mpc_fuzz_inputs STATIC tests/fuzz/inputs.cpp)
+target_link_libraries(mpc_fuzz_inputs PUBLIC mpc_harness)
+if(MPC_FUZZ)
+  foreach(target config model)
+    add_executable(fuzz_${target} tests/fuzz/${target}_fuzz.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE mpc_fuzz_inputs)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
+
 enable_testing()
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
 add_executable(unit_tests ${TEST_SOURCES})
-target_link_libraries(unit_tests PRIVATE mpc_harness GTest::gtest GTest::gtest_main)
+target_link_libraries(unit_tests PRIVATE mpc_harness mpc_fuzz_inputs GTest::gtest
+  GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(unit_tests WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
   DISCOVERY_TIMEOUT 60)
@@ -77,12 +112,35 @@ target_compile_definitions(unit_tests PRIVATE MPCBENCH_EXE="$<TARGET_FILE:mpcben
   MPC_CMAKE_COMMAND="${CMAKE_COMMAND}")
 add_dependencies(unit_tests mpcbench)
 
+# No heap allocation per control cycle: a binary of its own, counting every
+# allocation (tests/allocation); Eigen's malloc calls are wrapped to count.
+add_executable(allocation_test tests/allocation/allocation_test.cpp)
+target_link_libraries(allocation_test PRIVATE mpc_harness GTest::gtest GTest::gtest_main)
+target_link_options(allocation_test PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc)
+gtest_discover_tests(allocation_test WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  DISCOVERY_TIMEOUT 60)
+
 # The regression gate must be able to fail: one AGD iteration with a tiny step
 # has to trip it, naming the metric.
 add_test(NAME Gate.FailsOnADegradedSolver
   COMMAND sh -c "! /usr/bin/python3 harness/gate.py --mpcbench $<TARGET_FILE:mpcbench> --override agd:solver.budget.iterations=1 --override agd:solver.params.alpha=1e-4 > ${CMAKE_CURRENT_BINARY_DIR}/gate-degraded.log 2>&1 && grep -q 'FAIL circle-agd tracking_error_mm.rms' ${CMAKE_CURRENT_BINARY_DIR}/gate-degraded.log"
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 
+# The gate file's fuzz loop replays its corpus (make fuzz runs the loop itself).
+add_test(NAME FuzzCorpus.EveryGateInputLoadsOrIsRejectedWithExitTwo
+  COMMAND /usr/bin/python3 tests/fuzz/gate_fuzz.py --seconds 0
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+
 # plots/report.py's verdicts (quality, cost per iteration) on synthetic metrics.
 add_test(NAME Report.Verdicts COMMAND /usr/bin/python3 tests/report_test.py
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+# Python alone, no C++ of the suite: make test-asan leaves them out.
+set_tests_properties(Report.Verdicts FuzzCorpus.EveryGateInputLoadsOrIsRejectedWithExitTwo
+  PROPERTIES LABELS python)
+
+# harness/sweep.py: the grid and zip expansions, bad sweep files, and a tiny
+# real sweep through GNU parallel and harness/run_job.sh.
+add_test(NAME Sweep.ExpandsRunsAndCollects COMMAND /usr/bin/python3 tests/sweep_test.py
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(Sweep.ExpandsRunsAndCollects PROPERTIES
+  ENVIRONMENT MPCBENCH=$<TARGET_FILE:mpcbench>)

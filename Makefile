@@ -5,12 +5,15 @@ JOBS ?= $(shell nproc)
 # Warnings are errors in CI (CI=true), plain warnings elsewhere.
 WERROR := $(if $(filter true 1 yes,$(CI)),ON,OFF)
 # libqhull-dev: mujoco's CMake config names its include directory.
+# mpcbench render: EGL (libegl-dev; CMake's FindOpenGL also wants libOpenGL,
+# libopengl-dev) with Mesa's software renderer (libegl-mesa0, libgl1-mesa-dri)
+# for MuJoCo offscreen, ffmpeg to encode.
 DEB_PACKAGES := cmake g++ make git pkg-config libeigen3-dev libmujoco-dev coinor-libipopt-dev \
   libbenchmark-dev nlohmann-json3-dev libgtest-dev libcli11-dev python3-matplotlib parallel \
-  libqhull-dev
+  libqhull-dev libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg
 PYTHON := /usr/bin/python3
 
-.PHONY: deps build test bench reproduce gate gate-update clean
+.PHONY: deps build test test-asan test-slurm fuzz bench reproduce robustness gate gate-update clean
 
 deps:
 	@missing=$$(for p in $(DEB_PACKAGES); do \
@@ -29,6 +32,52 @@ test: build
 	ctest --test-dir $(BUILD) -j $(JOBS) --output-on-failure --timeout 600
 	$(PYTHON) harness/gate.py --mpcbench $(BUILD)/mpcbench
 
+# Sanitizer builds, each in a directory of its own: -O1 without NDEBUG, so
+# that assert() and Eigen's index and size checks are live as well.
+ASAN_BUILD ?= build-asan
+FUZZ_BUILD ?= build-fuzz
+SANITIZER_FLAGS := -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" \
+  -DMPC_WERROR=$(WERROR)
+# A finding fails: UBSan stops at its first report (halt_on_error, and the
+# code is built without recovery), ASan at its first error, LeakSanitizer at
+# exit.
+SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+
+# The unit tests under AddressSanitizer and UBSan (GCC's undefined set does
+# not include float-cast-overflow: named here). Tests labelled python run no
+# C++ of the suite's own and are left out.
+test-asan: deps
+	@cmake -S . -B $(ASAN_BUILD) $(SANITIZER_FLAGS) \
+	  -DMPC_SANITIZE=address,undefined,float-cast-overflow > /dev/null
+	@$(SANITIZER_ENV) cmake --build $(ASAN_BUILD) -j $(JOBS) --target unit_tests allocation_test
+	$(SANITIZER_ENV) ctest --test-dir $(ASAN_BUILD) -j $(JOBS) --output-on-failure --timeout 1200 \
+	  --label-exclude python
+
+# libFuzzer (clang) on the config loader and the model loader, FUZZ_S seconds
+# each, new inputs kept in $(FUZZ_BUILD)/corpus, crashes in
+# $(FUZZ_BUILD)/artifacts; then the gate file's Python fuzz loop. A crash
+# fails the target; make test replays the committed corpora.
+FUZZ_S ?= 60
+FUZZ_TARGETS := config model
+fuzz: DEB_PACKAGES += clang-14 libclang-rt-14-dev
+fuzz: deps
+	@cmake -S . -B $(FUZZ_BUILD) $(SANITIZER_FLAGS) -DCMAKE_CXX_COMPILER=clang++-14 -DMPC_FUZZ=ON \
+	  -DMPC_SANITIZE=address,undefined > /dev/null
+	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(FUZZ_TARGETS:%=fuzz_%)
+	@failed=; for t in $(FUZZ_TARGETS); do \
+	  mkdir -p $(FUZZ_BUILD)/corpus/$$t $(FUZZ_BUILD)/artifacts/$$t; \
+	  $(SANITIZER_ENV) $(FUZZ_BUILD)/fuzz_$$t -max_total_time=$(FUZZ_S) -timeout=10 \
+	    -dict=tests/fuzz/$$t.dict -artifact_prefix=$(FUZZ_BUILD)/artifacts/$$t/ \
+	    $(FUZZ_BUILD)/corpus/$$t tests/fuzz/corpus/$$t > $(FUZZ_BUILD)/fuzz_$$t.log 2>&1 \
+	    || { failed="$$failed $$t"; tail -n 40 $(FUZZ_BUILD)/fuzz_$$t.log; }; \
+	  echo "fuzz_$$t: $$(grep -E '^Done [0-9]+ runs' $(FUZZ_BUILD)/fuzz_$$t.log || echo crashed)," \
+	    "$$(ls $(FUZZ_BUILD)/artifacts/$$t | wc -l) crash inputs in $(FUZZ_BUILD)/artifacts/$$t"; \
+	done; \
+	$(PYTHON) tests/fuzz/gate_fuzz.py --seconds $(FUZZ_S) --artifacts $(FUZZ_BUILD)/artifacts/gate \
+	  || failed="$$failed gate"; \
+	if [ -n "$$failed" ]; then echo "make fuzz: crashes in:$$failed" >&2; exit 1; fi
+
 gate: build
 	$(PYTHON) harness/gate.py --mpcbench $(BUILD)/mpcbench
 
@@ -45,6 +94,26 @@ bench: build
 
 reproduce: build
 	harness/reproduce.sh $(BUILD)/mpcbench $(LATEST)
+
+# The robustness studies (configs/sweeps/: payload, torque delay, sensing
+# noise, joint friction, model mismatch; agd 8 and ddp 2 iterations and both
+# at equal compute), each a sweep into results/latest/robustness/NAME/ with
+# its table sweep.csv; reruns skip the runs that are up to date. 92 runs,
+# about 15 min on 2 cores.
+ROBUSTNESS_SWEEPS := payload delay noise friction mismatch
+robustness: build
+	@for s in $(ROBUSTNESS_SWEEPS); do \
+	  $(PYTHON) harness/sweep.py configs/sweeps/$$s.json --mpcbench $(BUILD)/mpcbench \
+	    --out $(LATEST)/robustness/$$s || exit 1; done
+	$(PYTHON) plots/robustness.py $(LATEST)/robustness --out $(LATEST)/figures
+	@if [ -d $(LATEST)/runs ]; then $(PYTHON) plots/report.py $(LATEST); \
+	else echo "make robustness: figures in $(LATEST)/figures; make reproduce adds the section to REPORT.md"; fi
+
+# A sweep as a Slurm job array on a one-node cluster started here (as root:
+# installs slurm-wlm and munge when missing), against the same sweep run
+# locally. Not part of make test.
+test-slurm: build
+	harness/test_slurm.sh $(BUILD)/mpcbench
 
 clean:
 	rm -rf $(BUILD) results/latest

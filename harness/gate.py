@@ -34,7 +34,13 @@ def fail(message, code=2):
 
 
 def is_number(value):
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    """A finite number that a double holds (JSON's integers have no limit)."""
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        return False
+    try:
+        return math.isfinite(value)
+    except OverflowError:  # an integer past a double's range
+        return False
 
 
 def lookup(metrics, path):
@@ -60,7 +66,7 @@ def load_gate(path):
     try:
         with open(path) as f:
             gate = json.load(f)
-    except (OSError, ValueError) as e:
+    except (OSError, ValueError, RecursionError) as e:  # RecursionError: nesting too deep
         fail(f"{path}: {e}")
 
     def need(ok, key, what):
@@ -90,7 +96,8 @@ def load_gate(path):
             need(is_number(threshold), f"{key}.thresholds.{metric}", "must be a number")
     speed = gate.get("speed")
     need(isinstance(speed, dict), "speed", "must be an object")
-    need(isinstance(speed.get("iterations"), int) and speed["iterations"] > 0,
+    need(is_number(speed.get("iterations")) and isinstance(speed["iterations"], int)
+         and speed["iterations"] > 0,
          "speed.iterations", "must be a positive integer")
     need(is_number(speed.get("max_agd_over_ddp_iteration_time")),
          "speed.max_agd_over_ddp_iteration_time", "must be a number")

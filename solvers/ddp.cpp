@@ -54,7 +54,10 @@ void DdpSolver::allocate(const Ocp& ocp) {
   Qu_.setZero(nu);
   Quu_k_.setZero(nu);
   dx_.setZero(nx);
-  Quu_llt_ = Eigen::LLT<Mat>(nu);
+  // Sized by factorising I, not by assigning Eigen::LLT<Mat>(nu): that
+  // constructor leaves the factorisation's info unset, and the assignment
+  // copies it (undefined: UBSan's invalid-enum-load finding).
+  Quu_llt_.compute(Mat::Identity(nu, nu));
 }
 
 void DdpSolver::increaseRegularisation() {
