@@ -28,7 +28,7 @@ std::string runSummary(const RunOutput& run);
 std::string solveCommand(const std::string& config_path, const std::vector<std::string>& solvers,
                          const std::vector<std::string>& overrides, const std::string& out);
 
-// mpcbench list: solvers, scenarios and dynamics providers, one kind a line.
+// mpcbench list: solvers, scenarios, dynamics providers and models, one kind a line.
 std::string listText();
 
 }  // namespace mpc
