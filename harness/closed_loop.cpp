@@ -9,6 +9,7 @@
 
 #include "harness/build_info.h"
 #include "harness/calibration.h"
+#include "harness/plant.h"
 #include "harness/scenario.h"
 #include "solvers/budget.h"
 #include "solvers/registry.h"
@@ -68,6 +69,8 @@ nlohmann::json solveJson(const SolveResult& r, double elapsed_us) {
 // One closed loop from the warm-up to the last cycle or the divergence.
 struct Simulation {
   std::vector<CycleRecord> records;
+  std::vector<double> torques_nm;  // nv per record
+  std::vector<double> positions_rad;  // the plant's q, nv per record
   bool diverged = false;
   long diverged_at = -1;
   std::string cause;
@@ -135,17 +138,18 @@ nlohmann::json calibrateOnPilot(const Config& c, const SimulationRequest& reques
 }
 
 Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) {
-  const ArmModel& arm = *c.arm;
-  const mjModel* m = arm.mj();
+  const ArmModel& arm = *c.arm;  // the OCP's
+  const ArmModel& plant_arm = *c.plant_arm;
+  const mjModel* m = plant_arm.mj();
   const int nv = arm.nv();
   const double plant_dt = m->opt.timestep;
   const long cycles = cycleCount(c.duration_s, plant_dt);
-  const int site = arm.eeSite();
+  const int site = plant_arm.eeSite();
   const int body = mj_name2id(m, mjOBJ_BODY, c.disturbance.body.c_str());
 
   Ocp ocp(c.dynamics, c.ocp);
   auto solver = makeSolver(c.solver.name, c.solver.params);
-  MjDataPtr plant = arm.makeData();
+  MjDataPtr plant = plant_arm.makeData();
   mjData* d = plant.get();
   mju_copy(d->qpos, c.initial_q.data(), nv);
   mj_forward(m, d);
@@ -213,11 +217,18 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
   Vec u(nv), dx(2 * nv);
   const Vec& lower = arm.torqueLower();
   const Vec& upper = arm.torqueUpper();
+  // What the solver sees of the plant and what the plant gets of its torques
+  // (exact and at once by default). Until the first command arrives the
+  // plant holds the one computed before the loop, from x0.
+  Sensor sensor(c.plant, x);
+  Actuator actuator(c.plant, delivered_u0.cwiseMax(lower).cwiseMin(upper), lower, upper);
   // Both timed modes deliver a late solve's solution a cycle late, as a
   // real-time driver would (configs/README.md, deadlines).
   const bool timed = b.mode != BudgetMode::Iterations;
   std::array<long, 5> status_counts{};
   sim.records.reserve(cycles);
+  sim.torques_nm.reserve(cycles * nv);
+  sim.positions_rad.reserve(cycles * nv);
   size_t next_sample = 0;
   Progress progress(request.progress, request.label, c.duration_s);
 
@@ -228,11 +239,12 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
     mj_step1(m, d);
     x.head(nv) = Eigen::Map<const Vec>(d->qpos, nv);
     x.tail(nv) = Eigen::Map<const Vec>(d->qvel, nv);
-    ocp.setInitialState(x);
+    const Vec& measured = sensor.measure(x);
+    ocp.setInitialState(measured);
     setNodeTargets(ocp, c.task, t);
     if (next_sample < request.sample_cycles.size() &&
         request.sample_cycles[next_sample] == static_cast<size_t>(i)) {
-      sim.problems.push_back({t, x, traj});
+      sim.problems.push_back({t, measured, traj});
       ++next_sample;
     }
 
@@ -248,7 +260,7 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
     if (!late) deliver();
     u = delivered_u0;
     if (delivered_has_gains) {
-      dx = x - delivered_x0;
+      dx = measured - delivered_x0;
       u.noalias() += delivered_K * dx;
     }
     if (late) deliver();
@@ -262,20 +274,24 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
       saturated = saturated || clamped != u[j];
       u[j] = clamped;
     }
+    const Vec& applied = actuator.apply(u);
 
     CycleRecord& r = sim.records.emplace_back();
     r.t_s = t;
     r.target_m = targetAt(c.task, t);
     r.ee_m = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
     r.tracking_error_mm = 1000 * (r.ee_m - r.target_m).norm();
-    r.cost = ocp.runningTerms(x, u, r.target_m, runningTrackingWeight(c.ocp.weights, c.task, t));
+    r.cost =
+        ocp.runningTerms(x, applied, r.target_m, runningTrackingWeight(c.ocp.weights, c.task, t));
     r.solve_time_us = solve_us;
     r.iterations = result.iterations;
     r.force_n = pushForceAt(c.disturbance, t);
     r.deadline_miss = solve_us > deadline_us;
     r.saturated = saturated;
+    sim.torques_nm.insert(sim.torques_nm.end(), applied.data(), applied.data() + nv);
+    sim.positions_rad.insert(sim.positions_rad.end(), x.data(), x.data() + nv);
 
-    mju_copy(d->ctrl, u.data(), nv);
+    mju_copy(d->ctrl, applied.data(), nv);
     mju_copy3(d->xfrc_applied + 6 * body, r.force_n.data());
     mj_step2(m, d);
     if (plantDiverged(d, nv)) diverge(i, "the plant's state went bad (MuJoCo reset it)");
@@ -352,6 +368,8 @@ RunResult runClosedLoop(const Config& c, const RunOptions& options) {
   }
   run.metrics["wall_time_s"] = wall.us() * 1e-6;
   run.cycles = std::move(sim.records);
+  run.torques_nm = std::move(sim.torques_nm);
+  run.positions_rad = std::move(sim.positions_rad);
   return run;
 }
 

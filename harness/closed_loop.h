@@ -19,6 +19,13 @@ struct RunOptions {
 struct RunResult {
   nlohmann::json metrics;           // what the metrics file holds
   std::vector<CycleRecord> cycles;  // what the time-series CSV holds
+  // The torque applied to the plant in each cycle (the clamped command after
+  // the plant's delay and noise), nv per cycle: the CSV's torque columns.
+  // Apart from the records, so that a cycle allocates nothing.
+  std::vector<double> torques_nm;
+  // The plant's joint positions at each cycle's start (where ee_m is measured),
+  // nv per cycle: the CSV's q columns, which `mpcbench render` replays.
+  std::vector<double> positions_rad;
 };
 
 // A diverging solver or plant ends the run early with status "diverged"; it

@@ -1,5 +1,6 @@
 #include "harness/commands.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -30,7 +31,9 @@ RunOutput runCommand(const std::string& config_path, const std::vector<std::stri
   RunResult run = runClosedLoop(config, RunOptions{progress});
   run.metrics["time_series"] = std::filesystem::path(result.time_series_path).filename().string();
   // The CSV first: a metrics file that exists always has its time series.
-  writeFilesAtomically({{result.time_series_path, timeSeriesCsv(run.cycles)},
+  writeFilesAtomically({{result.time_series_path,
+                         timeSeriesCsv(run.cycles, run.torques_nm, run.positions_rad,
+                                       config.arm->nv())},
                         {result.metrics_path, run.metrics.dump(2) + "\n"}});
   result.metrics = std::move(run.metrics);
   return result;
@@ -70,6 +73,15 @@ std::string listText() {
   for (const char* n : kScenarioNames) text += std::string(" ") + n;
   text += "\nproviders:";
   for (const char* n : kDynamicsProviderNames) text += std::string(" ") + n;
+  // The models are the files themselves, so a model added there is listed
+  // without a name table to keep in step (a config names one by path).
+  std::vector<std::string> models;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(MPC_SOURCE_DIR) + "/problems/models"))
+    if (entry.path().extension() == ".xml") models.push_back(entry.path().stem().string());
+  std::sort(models.begin(), models.end());
+  text += "\nmodels:";
+  for (const auto& n : models) text += " " + n;
   return text + "\n";
 }
 

@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "harness/plant.h"
 #include "solvers/params.h"
 #include "solvers/registry.h"
 
@@ -89,6 +90,86 @@ std::string resolvePath(const std::string& path, const std::string& base_dir) {
   return fs::absolute(p).lexically_normal().string();
 }
 
+// A per-dof value: one number for every dof or an array of nv, each >= 0.
+Vec perDof(Params& p, const std::string& key, int nv) {
+  const nlohmann::json& j = p.raw(key);
+  if (!j.is_null() && !j.is_number() && !j.is_array())
+    fail(p.keyPath(key), "must be a number or an array of " + std::to_string(nv) +
+                             " numbers (got " + j.dump() + ")");
+  Vec v = Vec::Zero(nv);
+  if (j.is_number())
+    v.setConstant(j.get<double>());
+  else
+    v = vector(p, key, v, nv);
+  for (int i = 0; i < nv; ++i)
+    if (!(v[i] >= 0))
+      fail(p.keyPath(key) + (j.is_number() ? "" : "[" + std::to_string(i) + "]"),
+           "must be >= 0 (got " + show(v[i]) + ")");
+  return v;
+}
+
+// The plant, after the OCP's model is loaded (the plant defaults to it) and
+// before the dynamics provider is made (ocp_mass_scale edits the OCP's model).
+void parsePlant(Params& p, const std::string& base_dir, Config& c) {
+  Params o = p.object("plant");
+  PlantConfig& plant = c.plant;
+  const std::string model_key = o.keyPath("model");
+  plant.model = o.has("model") ? resolvePath(o.string("model", ""), base_dir) : c.model;
+  std::shared_ptr<const ArmModel> base = c.arm;
+  if (plant.model != c.model) {
+    try {
+      base = ArmModel::load(plant.model, c.ee_site);
+    } catch (const std::exception& e) {
+      fail(model_key, e.what());
+    }
+    const mjModel *ocp = c.arm->mj(), *own = base->mj();
+    if (own->nv != ocp->nv)
+      fail(model_key, plant.model + " has " + std::to_string(own->nv) + " dofs, model " +
+                          c.model + " " + std::to_string(ocp->nv));
+    // One control cycle is one plant step and one step of the OCP's model's clock.
+    if (own->opt.timestep != ocp->opt.timestep)
+      fail(model_key, plant.model + " has timestep " + show(own->opt.timestep) + " s, model " +
+                          c.model + " " + show(ocp->opt.timestep) + " s");
+  }
+  const int nv = c.arm->nv();
+  plant.payload_kg = o.number("payload_kg", plant.payload_kg, 0, 1000);
+  plant.payload_offset_m = vector(o, "payload_offset_m", plant.payload_offset_m, 3);
+  for (int i = 0; i < 3; ++i)
+    if (!(std::abs(plant.payload_offset_m[i]) <= 10))
+      fail(o.keyPath("payload_offset_m") + "[" + std::to_string(i) + "]",
+           "must be in [-10, 10] (got " + show(plant.payload_offset_m[i]) + ")");
+  plant.frictionloss = perDof(o, "frictionloss", nv);
+  plant.damping = perDof(o, "damping", nv);
+  plant.armature = perDof(o, "armature", nv);
+  plant.ocp_mass_scale = positive(o, "ocp_mass_scale", plant.ocp_mass_scale, 100);
+  plant.measurement_delay_cycles =
+      o.integer("measurement_delay_cycles", plant.measurement_delay_cycles, 0, 10000);
+  plant.q_noise_std = o.number("q_noise_std", plant.q_noise_std, 0, kInf);
+  plant.v_noise_std = o.number("v_noise_std", plant.v_noise_std, 0, kInf);
+  plant.torque_delay_cycles = o.integer("torque_delay_cycles", plant.torque_delay_cycles, 0, 10000);
+  plant.torque_noise_std = o.number("torque_noise_std", plant.torque_noise_std, 0, kInf);
+  plant.seed = o.integer("seed", plant.seed, 0, std::numeric_limits<int>::max());
+  o.finish();
+
+  // Unedited, the plant shares the model it was loaded as.
+  const bool edited = plant.payload_kg > 0 || (plant.frictionloss.array() > 0).any() ||
+                      (plant.damping.array() > 0).any() || (plant.armature.array() > 0).any();
+  c.plant_arm = base;
+  if (edited) {
+    const int body = base->mj()->site_bodyid[base->eeSite()];
+    c.plant_arm = editedArm(*base, [&](mjModel* m) {
+      if (plant.payload_kg > 0) addPointMass(m, body, plant.payload_kg, plant.payload_offset_m);
+      for (int k = 0; k < nv; ++k) {
+        m->dof_frictionloss[k] += plant.frictionloss[k];
+        m->dof_damping[k] += plant.damping[k];
+        m->dof_armature[k] += plant.armature[k];
+      }
+    });
+  }
+  if (plant.ocp_mass_scale != 1)
+    c.arm = editedArm(*c.arm, [&](mjModel* m) { scaleMasses(m, plant.ocp_mass_scale); });
+}
+
 void parseModel(Params& p, const std::string& base_dir, Config& c) {
   c.model = resolvePath(p.string("model", kDefaultModel), base_dir);
   c.ee_site = p.string("ee_site", c.ee_site);
@@ -97,6 +178,7 @@ void parseModel(Params& p, const std::string& base_dir, Config& c) {
   } catch (const std::exception& e) {
     fail(p.keyPath("model"), e.what());
   }
+  parsePlant(p, base_dir, c);
   c.provider = oneOf(p, "provider", c.provider, kDynamicsProviderNames, "dynamics provider");
   try {
     c.dynamics = makeDynamicsProvider(c.provider, c.arm);
@@ -193,8 +275,10 @@ void parseDisturbance(Params& p, Config& c) {
   Params d = p.object("disturbance");
   DisturbanceConfig& dist = c.disturbance;
   dist.body = d.string("body", dist.body);
-  const int body = mj_name2id(c.arm->mj(), mjOBJ_BODY, dist.body.c_str());
-  if (body < 0) fail(d.keyPath("body"), "no body named '" + dist.body + "' in " + c.model);
+  // The plant is what is pushed.
+  const int body = mj_name2id(c.plant_arm->mj(), mjOBJ_BODY, dist.body.c_str());
+  if (body < 0)
+    fail(d.keyPath("body"), "no body named '" + dist.body + "' in " + c.plant.model);
   if (body == 0)
     fail(d.keyPath("body"), "'" + dist.body + "' is the world body: it cannot be pushed");
   const nlohmann::json& pushes = d.raw("pushes");
@@ -341,7 +425,21 @@ nlohmann::json toJson(const Config& c) {
               {"tolerance", b.tolerance}}},
             {"feedback", c.solver.feedback},
             {"warmup_iterations", c.solver.warmup_iterations},
-            {"warmup_tolerance", c.solver.warmup_tolerance}}}};
+            {"warmup_tolerance", c.solver.warmup_tolerance}}},
+          {"plant",
+           {{"model", c.plant.model},
+            {"payload_kg", c.plant.payload_kg},
+            {"payload_offset_m", toJson(c.plant.payload_offset_m)},
+            {"frictionloss", toJson(c.plant.frictionloss)},
+            {"damping", toJson(c.plant.damping)},
+            {"armature", toJson(c.plant.armature)},
+            {"ocp_mass_scale", c.plant.ocp_mass_scale},
+            {"measurement_delay_cycles", c.plant.measurement_delay_cycles},
+            {"q_noise_std", c.plant.q_noise_std},
+            {"v_noise_std", c.plant.v_noise_std},
+            {"torque_delay_cycles", c.plant.torque_delay_cycles},
+            {"torque_noise_std", c.plant.torque_noise_std},
+            {"seed", c.plant.seed}}}};
 }
 
 std::string applyOverride(nlohmann::json& doc, const std::string& assignment) {
@@ -357,6 +455,13 @@ std::string applyOverride(nlohmann::json& doc, const std::string& assignment) {
   for (const auto& part : parts)
     if (eq == std::string::npos || part.empty())
       throw InputError("--set '" + assignment + "': expected key.path=value");
+  // The key and a bare-string value end up in error messages and result files
+  // as JSON text, whose writer throws on bytes that are not UTF-8.
+  try {
+    (void)nlohmann::json(assignment).dump();
+  } catch (const nlohmann::json::type_error&) {
+    throw InputError("--set: not valid UTF-8");
+  }
   const std::string text = assignment.substr(eq + 1);
   nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
   if (value.is_discarded()) value = text;

@@ -75,6 +75,23 @@ struct SolverConfig {
   double warmup_tolerance = 1e-8;
 };
 
+// The simulated robot where it differs from the OCP's view of it
+// (configs/README.md, "plant"). Every default leaves the plant the OCP's own
+// model with the exact state, measured and actuated at once.
+struct PlantConfig {
+  std::string model;  // resolved path; the config's `model` by default
+  double payload_kg = 0;
+  Eigen::Vector3d payload_offset_m = Eigen::Vector3d::Zero();  // in the end-effector body's frame
+  // Per dof, added to the plant model's own values (nv entries).
+  Vec frictionloss, damping, armature;
+  double ocp_mass_scale = 1;  // the OCP's link masses and inertias, times this
+  int measurement_delay_cycles = 0;
+  double q_noise_std = 0, v_noise_std = 0;
+  int torque_delay_cycles = 0;
+  double torque_noise_std = 0;
+  int seed = 0;
+};
+
 struct Config {
   std::string label;  // names a variant of the study (REPORT.md groups runs by it); "" the main one
   std::string scenario = "circle";
@@ -87,9 +104,11 @@ struct Config {
   TaskConfig task;
   DisturbanceConfig disturbance;
   SolverConfig solver;
+  PlantConfig plant;
 
-  std::shared_ptr<const ArmModel> arm;               // loaded from model
+  std::shared_ptr<const ArmModel> arm;               // the OCP's: model, masses scaled
   std::shared_ptr<const DynamicsProvider> dynamics;  // provider over arm
+  std::shared_ptr<const ArmModel> plant_arm;         // the simulated one: plant.model, edited
 };
 
 // The run's time grid: cycle i runs at t = i timestep, and a run has

@@ -8,6 +8,7 @@
 
 #include "harness/commands.h"
 #include "harness/config.h"
+#include "harness/render.h"
 
 namespace {
 
@@ -51,6 +52,15 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   solve->add_option("--out", out, "output file (default results/latest/<config stem>-solve.json)");
   CLI::App* list = app.add_subcommand("list", "list solvers, scenarios and dynamics providers");
+  CLI::App* render = app.add_subcommand(
+      "render", "replay a run in MuJoCo offscreen (EGL) to an H.264 MP4 through ffmpeg");
+  std::string metrics;
+  mpc::RenderOptions render_options;
+  render->add_option("metrics", metrics, "metrics file of mpcbench run (its CSV beside it)")
+      ->required();
+  render->add_option("--out", out, "video file, e.g. RUN.mp4")->required();
+  render->add_option("--beside", render_options.beside,
+                     "a second run's metrics file, drawn to the right in the same frames");
 
   try {
     app.parse(argc, argv);
@@ -59,12 +69,13 @@ int main(int argc, char** argv) {
     // CLI11 says "A subcommand is required" for `mpcbench foo` too.
     const std::string first = argc > 1 ? argv[1] : "";
     bool known = false;
-    for (const CLI::App* sub : {run, solve, list}) known |= first == sub->get_name();
+    for (const CLI::App* sub : {run, solve, list, render}) known |= first == sub->get_name();
     if (!first.empty() && first[0] != '-' && !known)
-      return error("unknown command '" + first + "' (valid: run, solve, list)", 2);
+      return error("unknown command '" + first + "' (valid: run, solve, list, render)", 2);
     return error(std::string(e.what()) + " (see mpcbench --help)", 2);
   }
-  if (out.empty() && (run->count("--out") > 0 || solve->count("--out") > 0))
+  if (out.empty() && (run->count("--out") > 0 || solve->count("--out") > 0 ||
+                      render->count("--out") > 0))
     return error("--out: must name a file (got an empty path)", 2);
   try {
     if (*run) {
@@ -79,6 +90,9 @@ int main(int argc, char** argv) {
         for (std::string name; std::getline(names, name, ',');) solvers.push_back(name);
       }
       std::cout << mpc::solveCommand(config, solvers, overrides, out) << "\n";
+    } else if (*render) {
+      mpc::renderCommand(metrics, out, render_options);
+      std::cout << out << "\n";
     } else {
       std::cout << mpc::listText();
     }

@@ -26,8 +26,11 @@ void writeFilesAtomically(const std::vector<OutputFile>& files);
 // root) replaces it.
 void checkOutputPath(const std::string& path, const std::string& what);
 
-// The time series of a run, one row per cycle, columns as configs/README.md lists them.
-std::string timeSeriesCsv(const std::vector<CycleRecord>& cycles);
+// The time series of a run, one row per cycle, columns as configs/README.md
+// lists them; nv applied-torque columns, then nv joint-position columns at the end.
+std::string timeSeriesCsv(const std::vector<CycleRecord>& cycles,
+                          const std::vector<double>& torques_nm,
+                          const std::vector<double>& positions_rad, int nv);
 
 // results/latest/<config file's stem><suffix>.json, relative to the working directory.
 std::string defaultOutputPath(const std::string& config_path, const std::string& suffix = "");

@@ -6,8 +6,11 @@
 # Runs the jobs of configs/reproduce.jobs in parallel on the local cores (GNU
 # parallel), each into OUTDIR/runs/ and skipped when up to date (see
 # harness/run_job.sh); draws the figures into OUTDIR/figures/ (PNG and PDF);
-# writes OUTDIR/REPORT.md (plots/report.py) and prints the new run's headline
-# metrics against the committed reference copy, results/reference/.
+# renders videos of the disturbance runs (AGD | DDP) and of the AGD circle into
+# OUTDIR/videos/ and the frames at the pushes into OUTDIR/figures/push_frames.png
+# (mpcbench render, ffmpeg); writes OUTDIR/REPORT.md (plots/report.py) and
+# prints the new run's headline metrics against the committed reference copy,
+# results/reference/.
 # A failed job stops the run (exit 1) and is named with the tail of its log.
 # REPRODUCE_JOBS=FILE runs another job file (e.g. a subset) instead.
 #
@@ -54,6 +57,39 @@ plot ee_position.py agd="$runs/circle-agd.csv" ddp="$runs/circle-ddp.csv" \
   ipopt="$runs/circle-ipopt.csv" --out "$figs/ee_position"
 plot convergence.py "$runs/solve-n5.json" "$runs/solve-n20.json" --out "$figs/convergence"
 plot solver_bars.py "$runs"/circle-*.json --scenario circle --out "$figs/solver_bars"
+
+# Videos (`mpcbench render`, both at once on two cores): the disturbance
+# scenario AGD | DDP and the circle; then a strip of the side-by-side frames
+# halfway through each push. A video newer than its runs' files is kept, as
+# run_job.sh keeps an up-to-date run.
+videos=$outdir/videos
+mkdir -p "$videos"
+start=$SECONDS
+render() {  # OUT RUN.json [BESIDE.json]
+  local out=$1 run
+  for run in "${@:2}"; do
+    [[ $out -nt $run && $out -nt ${run%.json}.csv ]] || {
+      "$mpcbench" render "$2" ${3:+--beside "$3"} --out "$out" > /dev/null
+      return
+    }
+  done
+}
+render "$videos/disturbance-agd-ddp.mp4" "$runs/disturbance-agd.json" \
+  "$runs/disturbance-ddp.json" & side_by_side=$!
+render "$videos/circle-agd.mp4" "$runs/circle-agd.json" & circle=$!
+rendered=true
+wait "$side_by_side" || rendered=false
+wait "$circle" || rendered=false
+$rendered || { echo "reproduce: rendering failed (named above); no report written" >&2; exit 1; }
+# The pushes' frame numbers at 30 frames per second, as select's expression.
+read -r pushes select < <("$python" -c '
+import json, sys
+pushes = json.load(open(sys.argv[1]))["config"]["disturbance"]["pushes"]
+frames = [round(30 * (p["start_s"] + p["duration_s"] / 2)) for p in pushes]
+print(len(frames), "+".join(f"eq(n\\,{n})" for n in frames))' "$runs/disturbance-agd.json")
+ffmpeg -loglevel error -y -i "$videos/disturbance-agd-ddp.mp4" \
+  -vf "select=$select,scale=iw/2:-2,tile=${pushes}x1" -frames:v 1 "$figs/push_frames.png"
+echo "reproduce: videos and frames rendered in $((SECONDS - start)) s -> $videos"
 
 plot report.py "$outdir" --reference results/reference
 echo "reproduce: report at $outdir/REPORT.md"

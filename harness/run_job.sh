@@ -9,7 +9,9 @@
 # configs) and of the models in problems/models/ (the configs' default model).
 # The job is skipped when the stamp is unchanged and its result (and, for
 # `run`, the CSV) exists; otherwise it runs with its output in NAME.log, and
-# the stamp is written only when it succeeds.
+# the stamp is written (atomically) only when it succeeds. A killed job
+# leaves no stamp (it is removed before the job starts), so nothing of it
+# counts as a result: the next run redoes it.
 set -euo pipefail
 
 [[ $# -eq 3 ]] || { echo "usage: run_job.sh MPCBENCH RUNSDIR 'JOB LINE'" >&2; exit 2; }
@@ -45,5 +47,8 @@ if ((status)); then
   echo "  full log: $log" >&2
   exit "$status"
 fi
-printf '%s\n' "$expected" > "$stamp"
+# Whole or not at all: a job killed while writing its stamp must not leave a
+# stamp that a collector (harness/sweep.py) could take for a finished job.
+printf '%s\n' "$expected" > "$stamp.tmp.$$"
+mv "$stamp.tmp.$$" "$stamp"
 echo "reproduce: $name: done in $((SECONDS - start)) s"

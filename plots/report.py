@@ -5,9 +5,11 @@ Usage: report.py OUTDIR [--reference REFDIR]
 
 Reads OUTDIR/runs/*.json (and *.json.gz): metrics of `mpcbench run` and studies
 of `mpcbench solve`, told apart by their contents; the CSV of the DDP circle
-run; OUTDIR/microbench.json (`make bench`) when present; and links the figures
-in OUTDIR/figures/. Every number in the report comes from these files, except
-the paper's claims (PAPER), labelled as such. With --reference, prints each
+run; OUTDIR/microbench.json (`make bench`) and the robustness studies'
+tables OUTDIR/robustness/*/sweep.json (`make robustness`) when present; and
+links the figures in OUTDIR/figures/ and the videos in OUTDIR/videos/ (when
+present). Every number in the report comes from these files, except the
+paper's claims (PAPER), labelled as such. With --reference, prints each
 run's headline metrics new / reference (the reference's files have the same
 layout; a missing reference directory is a note, not an error).
 """
@@ -16,6 +18,7 @@ import glob
 import os
 
 import fidelity
+import robustness
 from common import fail, read_csv, read_json, solver_order, study_solvers
 
 # The paper's claims and the reference measurements of configs/paper-setup.md.
@@ -46,6 +49,12 @@ FIGURES = [
     ("convergence", "Figure 4: convergence study, suboptimality against iterations and wall time"),
     ("solver_bars", "Figure 5: tracking error and solve time per solver, paper budget and equal compute"),
 ]
+# What harness/reproduce.sh renders with `mpcbench render` into OUTDIR/videos/.
+VIDEOS = [
+    ("disturbance-agd-ddp.mp4", "the disturbance scenario, AGD (left) and DDP (right) at the paper budgets"),
+    ("circle-agd.mp4", "the circle, AGD at the paper budget"),
+]
+PUSH_FRAMES = [("push_frames", "AGD (left) and DDP (right) halfway through each push (frames of the video)")]
 BENCH_FIGURES = [
     ("scaling", "Time per iteration against the horizon (`make bench`)"),
     ("time_split", "Where an iteration's time goes (`make bench`)"),
@@ -462,6 +471,18 @@ def figure_links(outdir, figures):
             if os.path.exists(os.path.join(outdir, "figures", f"{stem}.png"))]
 
 
+def video_section(outdir):
+    """Links to the videos that exist and the strip of frames at the pushes, or None."""
+    links = [f"- [{name}](videos/{name}): {caption}" for name, caption in VIDEOS
+             if os.path.exists(os.path.join(outdir, "videos", name))]
+    if not links:
+        return None
+    intro = ("The recorded joint positions replayed in MuJoCo at 30 frames per second of "
+             "simulated time: the target path (green), the end effector's path (blue), the push "
+             "force (red arrow) while it acts.")
+    return "\n\n".join([intro, "\n".join(links)] + figure_links(outdir, PUSH_FRAMES))
+
+
 def write_report(outdir):
     all_runs, studies = load(outdir)
     # Labelled runs are variants (configs/README.md, `label`): the fidelity section's.
@@ -500,12 +521,16 @@ def write_report(outdir):
                       "from the push's end until the deviation stays below its threshold.",
                       push_table(runs)]
     parts += fidelity.section(all_runs)
+    parts += robustness.section(os.path.join(outdir, "robustness"))
     parts.append("## Convergence study (`mpcbench solve`, open loop from u = g(q0))")
     for horizon, study in sorted(study_by_horizon(studies).items()):
         j_star, rows = convergence_rows(study)
         parts += [f"N = {horizon}, dt = {study['config']['ocp']['dt_s']:g} s; the gap is "
                   f"(J - J*) / |J*| with J* = {j_star:.8g}, Ipopt's final cost.", rows]
     parts += ["## Figures"] + figure_links(outdir, FIGURES)
+    videos = video_section(outdir)
+    if videos:
+        parts += ["## Videos", videos]
     bench = microbench_section(outdir)
     if bench:
         parts += ["## Microbenchmarks", bench]

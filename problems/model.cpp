@@ -50,6 +50,12 @@ std::shared_ptr<const ArmModel> ArmModel::load(const std::string& path,
   // Parse warnings come through the handler, compile warnings in `error`.
   if (warning.empty()) warning = error.data();
   if (!warning.empty()) fail(path, "MuJoCo warns while loading it: " + warning);
+  return fromModel(std::move(model), path, ee_site);
+}
+
+std::shared_ptr<const ArmModel> ArmModel::fromModel(MjModelPtr model, const std::string& path,
+                                                    const std::string& ee_site) {
+  routeMujocoMessages();
   const mjModel* m = model.get();
   if (!(m->opt.timestep > 0 && std::isfinite(m->opt.timestep))) {
     std::array<char, 32> got{};

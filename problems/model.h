@@ -41,6 +41,11 @@ class ArmModel {
   // site the OCP tracks (eeSite()).
   static std::shared_ptr<const ArmModel> load(const std::string& path,
                                               const std::string& ee_site = "ee");
+  // The same checks on a model already in memory (an edited copy of a loaded
+  // one: the plant with a payload, the OCP's scaled masses); path names it in
+  // errors.
+  static std::shared_ptr<const ArmModel> fromModel(MjModelPtr model, const std::string& path,
+                                                   const std::string& ee_site);
 
   const mjModel* mj() const { return model_.get(); }
   const std::string& path() const { return path_; }

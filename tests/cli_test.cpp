@@ -84,7 +84,7 @@ class Cli : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST_F(Cli, ListNamesEverySolverScenarioAndProvider) {
+TEST_F(Cli, ListNamesEverySolverScenarioProviderAndModel) {
   const Outcome r = mpcbench("list");
   ASSERT_EQ(r.code, 0) << r.err;
   std::string solvers = "solvers:";
@@ -92,6 +92,7 @@ TEST_F(Cli, ListNamesEverySolverScenarioAndProvider) {
   EXPECT_NE(r.out.find(solvers + "\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("scenarios: circle disturbance\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("providers: analytic mujoco-fd\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("models: iiwa14 iiwa14_authors panda ur5e\n"), std::string::npos) << r.out;
 }
 
 TEST_F(Cli, EverySubcommandHasHelp) {
@@ -189,8 +190,20 @@ TEST_F(Cli, BadInputExitsTwoNamingFileAndKeyAndWritesNothing) {
        "duration_s: shorter than one control cycle, the model's timestep 0.001 s"},
       {"empty_score_window", R"({"task": {"score_from_s": 0.0401, "score_to_s": 0.0405}})",
        "task.score_to_s: the scored window from 0.0401 s holds no control cycle"},
+      {"negative_payload", R"({"plant": {"payload_kg": -1}})",
+       "plant.payload_kg: must be in [0, 1000] (got -1)"},
+      {"short_damping", R"({"plant": {"damping": [1, 2]}})",
+       "plant.damping: must be an array of 7 numbers (got [1,2])"},
+      {"negative_friction", R"({"plant": {"frictionloss": -0.5}})",
+       "plant.frictionloss: must be >= 0 (got -0.5)"},
+      {"fractional_delay", R"({"plant": {"torque_delay_cycles": 1.5}})",
+       "plant.torque_delay_cycles: must be an integer (got 1.5)"},
+      {"unknown_plant_key", R"({"plant": {"payload": 1}})", "plant.payload: unknown key"},
+      {"plant_timestep", R"({"plant": {"model": "timestep2.xml"}})",
+       "plant.model: " + (dir_ / "timestep2.xml").string() + " has timestep 0.002 s"},
   };
   write("timestep0.xml", modelWith("timestep=\"0.001\"", "timestep=\"0\""));
+  write("timestep2.xml", modelWith("timestep=\"0.001\"", "timestep=\"0.002\""));
   for (const Case& c : cases) {
     const fs::path config =
         c.config.empty() ? dir_ / "absent.json" : write(c.name + ".json", c.config);
@@ -263,7 +276,7 @@ TEST_F(Cli, DefaultOutputIsResultsLatestUnderTheWorkingDirectory) {
 
 TEST_F(Cli, CommandLineErrorsAreOneLineExitingTwo) {
   std::vector<std::pair<std::string, std::string>> cases = {
-      {"frobnicate", "mpcbench: unknown command 'frobnicate' (valid: run, solve, list)\n"},
+      {"frobnicate", "mpcbench: unknown command 'frobnicate' (valid: run, solve, list, render)\n"},
       {"run", "mpcbench: config is required (see mpcbench --help)\n"},
       {"run configs/circle.json --bogus",
        "mpcbench: The following argument was not expected: --bogus (see mpcbench --help)\n"},

@@ -8,6 +8,7 @@ import unittest
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plots"))
 import fidelity  # noqa: E402
 import report  # noqa: E402
+import robustness  # noqa: E402
 import solver_bars  # noqa: E402
 
 
@@ -104,6 +105,21 @@ class SolversComeFromTheResultFiles(unittest.TestCase):
         self.assertEqual(reference["solver"], "ipopt")
 
 
+class Videos(unittest.TestCase):
+    def test_the_section_links_the_videos_there_are_and_shows_the_push_frames(self):
+        import tempfile
+        with tempfile.TemporaryDirectory() as d:
+            self.assertIsNone(report.video_section(d))
+            os.makedirs(os.path.join(d, "videos"))
+            os.makedirs(os.path.join(d, "figures"))
+            for name in ("videos/circle-agd.mp4", "figures/push_frames.png"):
+                open(os.path.join(d, name), "w").close()
+            text = report.video_section(d)
+        self.assertIn("- [circle-agd.mp4](videos/circle-agd.mp4)", text)
+        self.assertNotIn("disturbance-agd-ddp.mp4", text)
+        self.assertIn("](figures/push_frames.png)", text)
+
+
 class Fidelity(unittest.TestCase):
     def run_with(self, solver, label, rms, model="iiwa14_authors.xml"):
         m = run(solver, rms)
@@ -126,6 +142,39 @@ class Fidelity(unittest.TestCase):
 
     def test_no_section_without_the_main_agd_run(self):
         self.assertEqual(fidelity.section({"old": self.run_with("agd", "suite-v1", 75.7)}), [])
+
+
+
+class Robustness(unittest.TestCase):
+    def write_study(self, directory, rows):
+        import json
+        os.makedirs(os.path.join(directory, "payload"))
+        columns = ["run", "plant.payload_kg", "solver", "plant.seed", "status",
+                   "tracking_error_mm.rms"]
+        with open(os.path.join(directory, "payload", "sweep.json"), "w") as f:
+            json.dump({"sweep": "payload.json", "columns": columns, "rows": rows}, f)
+
+    def row(self, kg, solver, seed, rms, status="ok"):
+        return {"run": f"{kg}-{solver}-{seed}", "plant.payload_kg": kg,
+                "solver": {"solver.name": solver, "solver.budget.mode": "iterations",
+                           "solver.budget.iterations": 8}, "plant.seed": seed,
+                "status": status, "tracking_error_mm.rms": rms}
+
+    def test_cells_average_the_seeds_and_the_finding_says_where_rms_doubles(self):
+        import tempfile
+        with tempfile.TemporaryDirectory() as d:
+            self.write_study(d, [self.row(0, "agd", 1, 40.0), self.row(0, "agd", 2, 42.0),
+                                 self.row(2, "agd", 1, 90.0), self.row(2, "agd", 2, 80.0, "diverged"),
+                                 self.row(4, "agd", 1, None, "diverged"),
+                                 self.row(4, "agd", 2, 100.0)])
+            text = "\n\n".join(robustness.section(d))
+        self.assertIn("| 0 | 41.0 |", text)
+        self.assertIn("| 2 | 85.0 (diverged) |", text)
+        self.assertIn("| 4 | — (diverged) |", text)
+        self.assertIn("doubles at 2; diverged at 2, 4", text)
+
+    def test_no_section_without_studies(self):
+        self.assertEqual(robustness.section("/nonexistent/robustness"), [])
 
 
 if __name__ == "__main__":

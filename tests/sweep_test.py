@@ -1,0 +1,162 @@
+#!/usr/bin/python3
+"""Tests of harness/sweep.py: the grid and zip expansions, the errors of bad sweep
+files, and a tiny real sweep end to end (MPCBENCH names the binary)."""
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+sys.path.insert(0, os.path.join(ROOT, "harness"))
+import sweep  # noqa: E402
+
+SWEEP = os.path.join(ROOT, "harness", "sweep.py")
+
+
+def runs_of(doc):
+    return sweep.expand(sweep.check(doc))
+
+
+class Expansion(unittest.TestCase):
+    def test_grid_is_every_combination_the_first_axis_slowest(self):
+        runs = runs_of({"base": "configs/circle.json", "set": ["duration_s=1"],
+                        "axes": {"plant.payload_kg": [0, 1.5],
+                                 "solver.name": ["agd", "ddp", "gd"]}})
+        self.assertEqual([r["values"] for r in runs],
+                         [{"plant.payload_kg": p, "solver.name": s}
+                          for p in (0, 1.5) for s in ("agd", "ddp", "gd")])
+        self.assertEqual([r["name"] for r in runs][:2],
+                         ["payload_kg-0_name-agd", "payload_kg-0_name-ddp"])
+        self.assertEqual(runs[4]["line"],
+                         "{mpcbench} run configs/circle.json --set duration_s=1 "
+                         "--set plant.payload_kg=1.5 --set solver.name=ddp "
+                         "--out {out}/payload_kg-1.5_name-ddp.json")
+
+    def test_zip_pairs_the_ith_values_and_seeds_multiply_it(self):
+        runs = runs_of({"base": "configs/circle.json", "mode": "zip", "seeds": [1, 2],
+                        "axes": {"solver.name": ["agd", "ddp"],
+                                 "solver.budget.iterations": [8, 2]}})
+        self.assertEqual([r["values"] for r in runs],
+                         [{"solver.name": "agd", "solver.budget.iterations": 8, "plant.seed": 1},
+                          {"solver.name": "ddp", "solver.budget.iterations": 2, "plant.seed": 1},
+                          {"solver.name": "agd", "solver.budget.iterations": 8, "plant.seed": 2},
+                          {"solver.name": "ddp", "solver.budget.iterations": 2, "plant.seed": 2}])
+        self.assertEqual(runs[3]["name"], "name-ddp_iterations-2_seed-2")
+        self.assertIn("--set plant.seed=2 --out", runs[3]["line"])
+
+    def test_values_reach_mpcbench_as_json_and_shell_quoted(self):
+        runs = runs_of({"base": "configs/circle.json",
+                        "axes": {"plant.payload_offset_m": [[0, 0, 0.1]], "label": ["1"],
+                                 "solver.feedback": [True]}})
+        self.assertIn("--set 'plant.payload_offset_m=[0,0,0.1]'", runs[0]["line"])
+        self.assertIn("--set 'label=\"1\"'", runs[0]["line"])  # a string, not the number 1
+        self.assertIn("--set solver.feedback=true", runs[0]["line"])
+
+    def test_axes_sharing_a_last_key_are_named_by_their_paths(self):
+        runs = runs_of({"base": "configs/circle.json",
+                        "axes": {"solver.params.alpha": [0.1], "other.alpha": [1]}})
+        self.assertEqual(runs[0]["name"], "solver_params_alpha-0.1_other_alpha-1")
+
+    def test_a_bundle_axis_sets_its_keys_together(self):
+        runs = runs_of({"base": "configs/circle.json", "axes": {
+            "plant.payload_kg": [0, 2],
+            "solver": [{"solver.name": "agd", "solver.budget.iterations": 8},
+                       {"solver.name": "ddp", "solver.budget.iterations": 2}]}})
+        self.assertEqual([r["name"] for r in runs],
+                         ["payload_kg-0_solver-agd-8", "payload_kg-0_solver-ddp-2",
+                          "payload_kg-2_solver-agd-8", "payload_kg-2_solver-ddp-2"])
+        self.assertIn("--set plant.payload_kg=2 --set solver.name=ddp "
+                      "--set solver.budget.iterations=2 --out", runs[3]["line"])
+
+    def test_no_axes_is_the_base_alone(self):
+        self.assertEqual([r["name"] for r in runs_of({"base": "configs/circle.json"})], ["circle"])
+
+
+class Studies(unittest.TestCase):
+    def test_every_committed_sweep_file_expands(self):
+        sweeps = os.path.join(ROOT, "configs", "sweeps")
+        counts = {f: len(sweep.load(os.path.join(sweeps, f)))
+                  for f in sorted(os.listdir(sweeps)) if f.endswith(".json")}
+        self.assertEqual(counts, {"delay.json": 24, "friction.json": 16, "mismatch.json": 16,
+                                  "noise.json": 16, "payload.json": 20, "tiny.json": 2})
+
+
+class BadFiles(unittest.TestCase):
+    cases = [
+        ({"base": "configs/none.json"}, "base: configs/none.json: no such file"),
+        ({}, "base: must be a config file's path"),
+        ({"base": "configs/circle.json", "axis": {}}, "axis: unknown key"),
+        ({"base": "configs/circle.json", "mode": "product"}, "mode: must be \"grid\" or \"zip\""),
+        ({"base": "configs/circle.json", "axes": {"a": []}}, "axes.a: must be a non-empty array"),
+        ({"base": "configs/circle.json", "axes": {"a": [None]}}, "axes.a[0]: must be a number"),
+        ({"base": "configs/circle.json", "axes": {"a..b": [1]}}, "axes.a..b: must be a key path"),
+        ({"base": "configs/circle.json", "mode": "zip", "axes": {"a": [1, 2], "b": [1]}},
+         "axes.b: has 1 values; zip needs 2, as axes.a"),
+        ({"base": "configs/circle.json", "set": ["duration_s"]},
+         "set[0]: must be a \"key.path=value\""),
+        ({"base": "configs/circle.json", "set": ["a=1"], "axes": {"a": [2]}},
+         "axes.a: is also given in set[0]"),
+        ({"base": "configs/circle.json", "seeds": [1, 1]}, "seeds: has a seed twice"),
+        ({"base": "configs/circle.json", "axes": {"s": [{"solver.name": "agd"}, "ddp"]}},
+         "axes.s[1]: must be a non-empty object"),
+        ({"base": "configs/circle.json", "seeds": [1.5]}, "seeds[0]: must be an integer"),
+        ({"base": "configs/circle.json", "axes": {"a": ["x y", "x_y"]}},
+         "axes: runs 0 and 1 would both be named a-x_y"),
+    ]
+
+    def test_each_bad_file_is_one_line_naming_the_key_exit_two_and_writes_nothing(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            for doc, expected in self.cases + [("{not json", "malformed JSON")]:
+                path = os.path.join(tmp, "bad.json")
+                with open(path, "w") as f:
+                    f.write(doc if isinstance(doc, str) else json.dumps(doc))
+                out = os.path.join(tmp, "out")
+                r = subprocess.run([sys.executable, SWEEP, path, "--mpcbench", sys.executable,
+                                    "--out", out], capture_output=True, text=True)
+                self.assertEqual(r.returncode, 2, r.stderr)
+                self.assertTrue(r.stderr.startswith(f"sweep: {path}: "), r.stderr)
+                self.assertIn(expected, r.stderr)
+                self.assertEqual(r.stderr.count("\n"), 1, r.stderr)
+                self.assertFalse(os.path.exists(out), expected)
+
+
+@unittest.skipUnless(os.environ.get("MPCBENCH"), "MPCBENCH names no mpcbench binary")
+class RealSweep(unittest.TestCase):
+    def test_a_tiny_sweep_collects_a_row_per_run_and_a_rerun_skips_them(self):
+        tmp = tempfile.mkdtemp()
+        self.addCleanup(shutil.rmtree, tmp)
+        path = os.path.join(tmp, "tiny.json")
+        with open(path, "w") as f:
+            json.dump({"base": "configs/circle.json", "set": ["duration_s=0.3"],
+                       "axes": {"solver.name": ["agd", "ddp"]}}, f)
+        out = os.path.join(tmp, "out")
+        command = [sys.executable, SWEEP, path, "--mpcbench", os.environ["MPCBENCH"], "--out", out]
+        first = subprocess.run(command, capture_output=True, text=True, cwd=tmp)
+        self.assertEqual(first.returncode, 0, first.stderr + first.stdout)
+        with open(os.path.join(out, "sweep.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual([r["solver.name"] for r in rows], ["agd", "ddp"])
+        self.assertEqual([r["status"] for r in rows], ["ok", "ok"])
+        self.assertGreater(float(rows[0]["tracking_error_mm.rms"]), 0)
+        with open(os.path.join(out, "sweep.json")) as f:
+            table = json.load(f)
+        self.assertEqual(len(table["rows"]), 2)
+        self.assertEqual(table["rows"][1]["run"], "name-ddp")
+
+        again = subprocess.run(command, capture_output=True, text=True, cwd=tmp)
+        self.assertEqual(again.returncode, 0, again.stderr)
+        self.assertEqual(again.stdout.count("up to date, skipped"), 2, again.stdout)
+
+        # A run without its stamp (killed before it was written) does not count.
+        os.remove(os.path.join(out, "runs", "name-agd.stamp"))
+        collect = subprocess.run(command + ["--collect-only"], capture_output=True, text=True)
+        self.assertEqual(collect.returncode, 1)
+        self.assertIn("1 of 2 runs have no up-to-date result: name-agd", collect.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
