@@ -15,12 +15,17 @@
 # REPRODUCE_JOBS=FILE runs another job file (e.g. a subset) instead.
 #
 # To refresh the reference after a full successful run (metrics, solve studies
-# gzipped, the report and the PNGs; no CSV, no PDF):
+# gzipped, the report, the PNGs, the videos and the robustness tables; no CSV,
+# no PDF):
 #   rm -rf results/reference && mkdir -p results/reference/runs results/reference/figures
 #   cp results/latest/REPORT.md results/reference/
 #   cp results/latest/figures/*.png results/reference/figures/
-#   cp results/latest/runs/{circle,disturbance}-*.json results/reference/runs/
+#   for f in results/latest/runs/*.json; do [[ $f == */solve-* ]] || cp "$f" results/reference/runs/; done
 #   cp results/latest/microbench.json results/reference/   # when `make bench` made one
+#   cp -r results/latest/videos results/reference/
+#   for d in results/latest/robustness/*/; do   # when `make robustness` made them
+#     mkdir -p results/reference/robustness/$(basename "$d")
+#     cp "$d"sweep.{csv,json} results/reference/robustness/$(basename "$d")/; done
 #   for f in results/latest/runs/solve-*.json; do gzip -9 -n -c "$f" > results/reference/runs/$(basename "$f").gz; done
 set -euo pipefail
 
