@@ -132,6 +132,20 @@ TEST(Plant, PlantModelIsItsOwnFileUnderTheOcpsModel) {
   EXPECT_EQ(run.metrics["config"]["plant"]["model"], c.plant_arm->path());
 }
 
+// The plant replaces the OCP's model joint for joint: another arm is refused at
+// load time, naming the key and both dof counts.
+TEST(Plant, PlantModelWithOtherDofsIsRefusedNamingTheKey) {
+  try {
+    loadConfig(kCircle, {"plant.model=../problems/models/ur5e.xml"});
+    FAIL() << "a 6-dof plant under the 7-dof OCP loaded";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("--set plant.model: "), std::string::npos) << message;
+    EXPECT_NE(message.find("ur5e.xml has 6 dofs"), std::string::npos) << message;
+    EXPECT_NE(message.find("iiwa14_authors.xml 7"), std::string::npos) << message;
+  }
+}
+
 TEST(Plant, ResolvedPlantParsesBackToItself) {
   const nlohmann::json resolved =
       toJson(loadConfig(kCircle, {kPayload[0], kPayload[1], "plant.damping=0.3",
