@@ -132,6 +132,12 @@ void parsePlant(Params& p, const std::string& base_dir, Config& c) {
                           c.model + " " + show(ocp->opt.timestep) + " s");
   }
   const int nv = c.arm->nv();
+  // One control cycle is one plant step and one step of the OCP's model's
+  // clock, so a new timestep retimes both models; the OCP's dt_s and horizon
+  // stay. The lower bound keeps a run's cycle records in memory.
+  const double model_dt = c.arm->mj()->opt.timestep;
+  plant.timestep_s = o.number("timestep_s", model_dt, 1e-5, 0.1);
+  const bool retimed = plant.timestep_s != model_dt;
   plant.payload_kg = o.number("payload_kg", plant.payload_kg, 0, 1000);
   plant.payload_offset_m = vector(o, "payload_offset_m", plant.payload_offset_m, 3);
   for (int i = 0; i < 3; ++i)
@@ -152,12 +158,13 @@ void parsePlant(Params& p, const std::string& base_dir, Config& c) {
   o.finish();
 
   // Unedited, the plant shares the model it was loaded as.
-  const bool edited = plant.payload_kg > 0 || (plant.frictionloss.array() > 0).any() ||
+  const bool edited = retimed || plant.payload_kg > 0 || (plant.frictionloss.array() > 0).any() ||
                       (plant.damping.array() > 0).any() || (plant.armature.array() > 0).any();
   c.plant_arm = base;
   if (edited) {
     const int body = base->mj()->site_bodyid[base->eeSite()];
     c.plant_arm = editedArm(*base, [&](mjModel* m) {
+      m->opt.timestep = plant.timestep_s;
       if (plant.payload_kg > 0) addPointMass(m, body, plant.payload_kg, plant.payload_offset_m);
       for (int k = 0; k < nv; ++k) {
         m->dof_frictionloss[k] += plant.frictionloss[k];
@@ -166,8 +173,11 @@ void parsePlant(Params& p, const std::string& base_dir, Config& c) {
       }
     });
   }
-  if (plant.ocp_mass_scale != 1)
-    c.arm = editedArm(*c.arm, [&](mjModel* m) { scaleMasses(m, plant.ocp_mass_scale); });
+  if (plant.ocp_mass_scale != 1 || retimed)
+    c.arm = editedArm(*c.arm, [&](mjModel* m) {
+      m->opt.timestep = plant.timestep_s;
+      if (plant.ocp_mass_scale != 1) scaleMasses(m, plant.ocp_mass_scale);
+    });
 }
 
 void parseModel(Params& p, const std::string& base_dir, Config& c) {
@@ -439,7 +449,8 @@ nlohmann::json toJson(const Config& c) {
             {"v_noise_std", c.plant.v_noise_std},
             {"torque_delay_cycles", c.plant.torque_delay_cycles},
             {"torque_noise_std", c.plant.torque_noise_std},
-            {"seed", c.plant.seed}}}};
+            {"seed", c.plant.seed},
+            {"timestep_s", c.plant.timestep_s}}}};
 }
 
 std::string applyOverride(nlohmann::json& doc, const std::string& assignment) {

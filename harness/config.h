@@ -90,6 +90,7 @@ struct PlantConfig {
   int torque_delay_cycles = 0;
   double torque_noise_std = 0;
   int seed = 0;
+  double timestep_s = 0;  // the control cycle; resolved: the model's own timestep by default
 };
 
 struct Config {

@@ -132,10 +132,25 @@ TEST(Plant, PlantModelIsItsOwnFileUnderTheOcpsModel) {
   EXPECT_EQ(run.metrics["config"]["plant"]["model"], c.plant_arm->path());
 }
 
+TEST(Plant, TimestepRetimesThePlantAndTheOcpsModelAndKeepsTheOcpsDtAndHorizon) {
+  const Config c = loadConfig(kCircle, {"plant.timestep_s=0.00025", "plant.payload_kg=1"});
+  EXPECT_EQ(c.plant_arm->mj()->opt.timestep, 0.00025);
+  EXPECT_EQ(c.arm->mj()->opt.timestep, 0.00025);
+  EXPECT_EQ(c.ocp.dt_s, 0.04);
+  EXPECT_EQ(c.ocp.horizon, 5);
+  EXPECT_EQ(loadConfig(kCircle).plant.timestep_s, 0.001);  // the model's own by default
+  const RunResult run = runClosedLoop(shortCircle(0.05, {"plant.timestep_s=0.0005"}));
+  EXPECT_EQ(run.metrics["status"], "ok");
+  EXPECT_EQ(run.metrics["cycles"], 100);
+  EXPECT_EQ(run.metrics["plant_timestep_s"], 0.0005);
+  EXPECT_EQ(run.metrics["budget"]["deadline_us"], 500);
+}
+
 TEST(Plant, ResolvedPlantParsesBackToItself) {
   const nlohmann::json resolved =
       toJson(loadConfig(kCircle, {kPayload[0], kPayload[1], "plant.damping=0.3",
-                                  "plant.torque_delay_cycles=2", "plant.seed=7"}));
+                                  "plant.torque_delay_cycles=2", "plant.seed=7",
+                                  "plant.timestep_s=0.0005"}));
   EXPECT_EQ(toJson(parseConfig(resolved, "/elsewhere")), resolved);
 }
 
@@ -260,6 +275,8 @@ TEST(Plant, PerDofValuesTakeOneNumberOrOnePerDofAndNameTheirKey) {
   EXPECT_NE(message("plant.ocp_mass_scale=0").find("plant.ocp_mass_scale: must be in (0, 100]"),
             std::string::npos);
   EXPECT_NE(message("plant.seed=-1").find("plant.seed: must be an integer"), std::string::npos);
+  EXPECT_NE(message("plant.timestep_s=0").find("plant.timestep_s: must be in [1e-05, 0.1]"),
+            std::string::npos);
   EXPECT_NE(message("plant.model=nowhere.xml").find("plant.model: model file"), std::string::npos);
   EXPECT_NE(message("plant.payload_offset_m=[0,0,11]").find("plant.payload_offset_m[2]"),
             std::string::npos);
