@@ -144,3 +144,12 @@ add_test(NAME Sweep.ExpandsRunsAndCollects COMMAND /usr/bin/python3 tests/sweep_
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(Sweep.ExpandsRunsAndCollects PROPERTIES
   ENVIRONMENT MPCBENCH=$<TARGET_FILE:mpcbench>)
+
+# harness/tune.py (the rule, bad tuning files, a tiny tuning twice) and the
+# frontier study end to end on a tiny grid through plots/frontier.py.
+add_test(NAME Tune.ChoosesByItsRuleDeterministically COMMAND /usr/bin/python3 tests/tune_test.py
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME Frontier.TinyStudyEndToEnd COMMAND /usr/bin/python3 tests/frontier_test.py
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(Tune.ChoosesByItsRuleDeterministically Frontier.TinyStudyEndToEnd
+  PROPERTIES ENVIRONMENT MPCBENCH=$<TARGET_FILE:mpcbench>)

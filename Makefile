@@ -13,7 +13,7 @@ DEB_PACKAGES := cmake g++ make git pkg-config libeigen3-dev libmujoco-dev coinor
   libqhull-dev libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg
 PYTHON := /usr/bin/python3
 
-.PHONY: deps build test test-asan test-slurm fuzz bench reproduce robustness gate gate-update clean
+.PHONY: deps build test test-asan test-slurm fuzz bench reproduce robustness frontier gate gate-update clean
 
 deps:
 	@missing=$$(for p in $(DEB_PACKAGES); do \
@@ -108,6 +108,26 @@ robustness: build
 	$(PYTHON) plots/robustness.py $(LATEST)/robustness --out $(LATEST)/figures
 	@if [ -d $(LATEST)/runs ]; then $(PYTHON) plots/report.py $(LATEST); \
 	else echo "make robustness: figures in $(LATEST)/figures; make reproduce adds the section to REPORT.md"; fi
+
+# The frontier study into results/latest/frontier/: the tuning (configs/tuning.json,
+# harness/tune.py), Ipopt converged every cycle, the iterations per cycle of
+# every solver (configs/sweeps/frontier-solvers.json) and the control rates
+# (frontier-rate.json, one job at a time: wall-clock timing); figures and
+# frontier/FRONTIER.md, REPORT.md's section when make reproduce has run.
+# About 10 min on 2 quiet cores (estimated from per-run times: tuning ~195 core-s,
+# frontier ~610, references ~220, rates ~55 one at a time); reruns skip the runs
+# that are up to date.
+FRONTIER := $(LATEST)/frontier
+SWEEP = $(PYTHON) harness/sweep.py configs/sweeps/frontier-$(1).json --mpcbench $(BUILD)/mpcbench \
+  --out $(FRONTIER)/$(1) $(2)
+frontier: build
+	$(PYTHON) harness/tune.py configs/tuning.json --mpcbench $(BUILD)/mpcbench --out $(FRONTIER)/tune
+	$(call SWEEP,reference)
+	$(call SWEEP,solvers)
+	$(call SWEEP,rate,--jobs 1)
+	$(PYTHON) plots/frontier.py $(FRONTIER) --out $(LATEST)/figures
+	@if [ -d $(LATEST)/runs ]; then $(PYTHON) plots/report.py $(LATEST); \
+	else echo "make frontier: tables in $(FRONTIER)/FRONTIER.md; make reproduce adds the section to REPORT.md"; fi
 
 # A sweep as a Slurm job array on a one-node cluster started here (as root:
 # installs slurm-wlm and munge when missing), against the same sweep run

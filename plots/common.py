@@ -53,6 +53,14 @@ def read_json(path):
         fail(f"{path}: not valid JSON ({e})")
 
 
+def study_parser(doc):
+    """The command line of the figures drawn from a study's tables: DIRECTORY --out DIR."""
+    parser = argparse.ArgumentParser(description=doc.split("\n")[0])
+    parser.add_argument("directory")
+    parser.add_argument("--out", required=True)
+    return parser
+
+
 def runs_parser(doc):
     """The command line of the figures drawn from time series: LABEL=RUN.csv ... --out STEM."""
     parser = argparse.ArgumentParser(description=doc.split("\n")[0])

@@ -6,7 +6,8 @@ Usage: report.py OUTDIR [--reference REFDIR]
 Reads OUTDIR/runs/*.json (and *.json.gz): metrics of `mpcbench run` and studies
 of `mpcbench solve`, told apart by their contents; the CSV of the DDP circle
 run; OUTDIR/microbench.json (`make bench`) and the robustness studies'
-tables OUTDIR/robustness/*/sweep.json (`make robustness`) when present; and
+tables OUTDIR/robustness/*/sweep.json (`make robustness`) and OUTDIR/frontier/
+(`make frontier`) when present; and
 links the figures in OUTDIR/figures/ and the videos in OUTDIR/videos/ (when
 present). Every number in the report comes from these files, except the
 paper's claims (PAPER), labelled as such. With --reference, prints each
@@ -18,6 +19,7 @@ import glob
 import os
 
 import fidelity
+import frontier
 import robustness
 from common import fail, read_csv, read_json, solver_order, study_solvers
 
@@ -522,6 +524,7 @@ def write_report(outdir):
                       push_table(runs)]
     parts += fidelity.section(all_runs)
     parts += robustness.section(os.path.join(outdir, "robustness"))
+    parts += frontier.section(os.path.join(outdir, "frontier"))
     parts.append("## Convergence study (`mpcbench solve`, open loop from u = g(q0))")
     for horizon, study in sorted(study_by_horizon(studies).items()):
         j_star, rows = convergence_rows(study)

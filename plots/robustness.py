@@ -9,11 +9,10 @@ tracking rms against the studied axis, a line per solver setting (diverged
 runs marked, not dropped), into FIGURES_DIR/robustness_NAME.png. report.py
 calls section() for the text.
 """
-import argparse
 import glob
 import os
 
-from common import fail, plt, read_json, save, solver_color
+from common import fail, plt, read_json, save, solver_color, study_parser
 
 DOUBLED = 2.0  # the finding: where a solver's rms first reaches twice its baseline's
 
@@ -147,10 +146,7 @@ def section(directory):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("directory")
-    parser.add_argument("--out", required=True)
-    args = parser.parse_args()
+    args = study_parser(__doc__).parse_args()
     draw(load(args.directory), args.out)
 
 

@@ -12,6 +12,8 @@ import unittest
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 sys.path.insert(0, os.path.join(ROOT, "harness"))
+sys.path.insert(0, os.path.join(ROOT, "tests"))
+from bad_files import check_bad_files  # noqa: E402
 import sweep  # noqa: E402
 
 SWEEP = os.path.join(ROOT, "harness", "sweep.py")
@@ -72,6 +74,37 @@ class Expansion(unittest.TestCase):
         self.assertIn("--set plant.payload_kg=2 --set solver.name=ddp "
                       "--set solver.budget.iterations=2 --out", runs[3]["line"])
 
+    def test_a_base_in_an_axis_value_is_the_runs_config_named_by_its_stem(self):
+        runs = runs_of({"base": "configs/circle.json", "axes": {
+            "setting": [{"base": "configs/disturbance.json", "solver.name": "ddp"},
+                        {"solver.name": "agd"}]}})
+        self.assertEqual([r["name"] for r in runs], ["setting-disturbance-ddp", "setting-agd"])
+        self.assertEqual(runs[0]["line"], "{mpcbench} run configs/disturbance.json "
+                         "--set solver.name=ddp --out {out}/setting-disturbance-ddp.json")
+        self.assertTrue(runs[1]["line"].startswith("{mpcbench} run configs/circle.json "))
+
+    def test_a_cut_groups_the_runs_that_differ_only_in_its_axis_in_the_axis_order(self):
+        doc = sweep.check({"base": "configs/circle.json", "axes": {
+            "solver.name": ["agd", "ddp"], "solver.budget.iterations": [1, 2, 4]},
+            "seeds": [1, 2],
+            "cut": {"axis": "solver.budget.iterations", "metric": "solve_time_us.p50",
+                    "above": 1000}})
+        runs = sweep.expand(doc)
+        lines = sweep.lines_of(doc, runs)
+        self.assertEqual(len(lines), 4)
+        for line in lines:
+            self.assertEqual([runs[i]["values"]["solver.budget.iterations"] for i in line],
+                             [1, 2, 4])
+            self.assertEqual(len({runs[i]["values"]["plant.seed"] for i in line}), 1)
+        cut = doc["cut"]
+        self.assertTrue(sweep.exceeds({"solve_time_us": {"p50": 1000.5}}, cut))
+        self.assertFalse(sweep.exceeds({"solve_time_us": {"p50": 1000}}, cut))
+        self.assertFalse(sweep.exceeds({"solve_time_us": {"p50": None}}, cut))
+        per = {"metric": "deadline_misses", "per": "cycles", "above": 0.001}
+        self.assertTrue(sweep.exceeds({"deadline_misses": 2, "cycles": 1000}, per))
+        self.assertFalse(sweep.exceeds({"deadline_misses": 1, "cycles": 1000}, per))
+        self.assertFalse(sweep.exceeds({"deadline_misses": 0, "cycles": 0}, per))
+
     def test_no_axes_is_the_base_alone(self):
         self.assertEqual([r["name"] for r in runs_of({"base": "configs/circle.json"})], ["circle"])
 
@@ -82,7 +115,9 @@ class Studies(unittest.TestCase):
         counts = {f: len(sweep.load(os.path.join(sweeps, f)))
                   for f in sorted(os.listdir(sweeps)) if f.endswith(".json")}
         self.assertEqual(counts, {"delay.json": 24, "friction.json": 16, "mismatch.json": 16,
-                                  "noise.json": 16, "payload.json": 20, "tiny.json": 2})
+                                  "noise.json": 16, "payload.json": 20, "tiny.json": 2,
+                                  "frontier-solvers.json": 110, "frontier-reference.json": 3,
+                                  "frontier-rate.json": 20})
 
 
 class BadFiles(unittest.TestCase):
@@ -106,22 +141,31 @@ class BadFiles(unittest.TestCase):
         ({"base": "configs/circle.json", "seeds": [1.5]}, "seeds[0]: must be an integer"),
         ({"base": "configs/circle.json", "axes": {"a": ["x y", "x_y"]}},
          "axes: runs 0 and 1 would both be named a-x_y"),
+        ({"base": "configs/circle.json", "axes": {"s": [{"base": "configs/none.json"}]}},
+         "axes.s[0].base: configs/none.json: no such file"),
+        ({"base": "configs/circle.json", "axes": {"base": [3]}},
+         "axes.base[0]: must be a config file's path"),
+        ({"base": "configs/circle.json", "axes": {"a": [1]}, "cut": []},
+         "cut: must be an object"),
+        ({"base": "configs/circle.json", "axes": {"a": [1]},
+          "cut": {"axis": "b", "metric": "m", "above": 1}}, "cut.axis: must name an axis"),
+        ({"base": "configs/circle.json", "axes": {"a": [1]},
+          "cut": {"axis": "a", "metric": "m", "above": "1"}}, "cut.above: must be a number"),
+        ({"base": "configs/circle.json", "axes": {"a": [1]},
+          "cut": {"axis": "a", "metric": "m x", "above": 1}}, "cut.metric: must be a metric's"),
+        ({"base": "configs/circle.json", "axes": {"a": [1]},
+          "cut": {"axis": "a", "metric": "m", "above": 1, "per": 2}}, "cut.per: must be a"),
+        ({"base": "configs/circle.json", "axes": {"a": [1]},
+          "cut": {"axis": "a", "metric": "m", "above": 1, "below": 0}}, "cut.below: unknown key"),
+        ({"base": "configs/circle.json", "columns": "solver"}, "columns: must be an array"),
+        ({"base": "configs/circle.json", "columns": ["status"]},
+         "columns[0]: status is already a column"),
+        ({"base": "configs/circle.json", "axes": {"a": [1]}, "columns": ["a"]},
+         "columns[0]: a is already a column"),
     ]
 
     def test_each_bad_file_is_one_line_naming_the_key_exit_two_and_writes_nothing(self):
-        with tempfile.TemporaryDirectory() as tmp:
-            for doc, expected in self.cases + [("{not json", "malformed JSON")]:
-                path = os.path.join(tmp, "bad.json")
-                with open(path, "w") as f:
-                    f.write(doc if isinstance(doc, str) else json.dumps(doc))
-                out = os.path.join(tmp, "out")
-                r = subprocess.run([sys.executable, SWEEP, path, "--mpcbench", sys.executable,
-                                    "--out", out], capture_output=True, text=True)
-                self.assertEqual(r.returncode, 2, r.stderr)
-                self.assertTrue(r.stderr.startswith(f"sweep: {path}: "), r.stderr)
-                self.assertIn(expected, r.stderr)
-                self.assertEqual(r.stderr.count("\n"), 1, r.stderr)
-                self.assertFalse(os.path.exists(out), expected)
+        check_bad_files(self, SWEEP, "sweep", self.cases + [("{not json", "malformed JSON")])
 
 
 @unittest.skipUnless(os.environ.get("MPCBENCH"), "MPCBENCH names no mpcbench binary")
