@@ -268,6 +268,7 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
       diverge(i, "the torque is not finite");
       break;
     }
+    const double torque_violation = boundViolation(ocp.controlBounds(), u);
     bool saturated = false;
     for (int j = 0; j < nv; ++j) {
       const double clamped = std::clamp(u[j], lower[j], upper[j]);
@@ -288,6 +289,7 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
     r.force_n = pushForceAt(c.disturbance, t);
     r.deadline_miss = solve_us > deadline_us;
     r.saturated = saturated;
+    r.torque_violation_nm = torque_violation;
     sim.torques_nm.insert(sim.torques_nm.end(), applied.data(), applied.data() + nv);
     sim.positions_rad.insert(sim.positions_rad.end(), x.data(), x.data() + nv);
 

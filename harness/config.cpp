@@ -219,6 +219,44 @@ void parseOcp(Params& p, Config& c) {
   resolveDerivedWeights(s);
 }
 
+// constraints.torque: the OCP's control bounds, the model's ctrlrange or per
+// joint a symmetric limit l (> 0, the bound [-l, l]) or a pair [lower, upper].
+void parseTorqueBounds(Params& constraints, Config& c) {
+  Params t = constraints.object("torque");
+  const bool enabled = t.boolean("enabled", false);
+  const nlohmann::json& limits = t.raw("limits_nm");
+  t.finish();
+  const int nv = c.arm->nv();
+  ControlBounds bounds{c.arm->torqueLower(), c.arm->torqueUpper()};
+  const std::string key = t.keyPath("limits_nm");
+  if (!limits.is_null()) {
+    if (!limits.is_array() || static_cast<int>(limits.size()) != nv)
+      fail(key, "must be an array of " + std::to_string(nv) +
+                    " limits, each a number or a [lower, upper] pair (got " + limits.dump() + ")");
+    for (int i = 0; i < nv; ++i) {
+      const nlohmann::json& e = limits[i];
+      const std::string at = key + "[" + std::to_string(i) + "]";
+      const bool pair = e.is_array() && e.size() == 2 && e[0].is_number() && e[1].is_number();
+      if (!e.is_number() && !pair)
+        fail(at, "must be a number or a [lower, upper] pair (got " + e.dump() + ")");
+      bounds.lower[i] = pair ? e[0].get<double>() : -e.get<double>();
+      bounds.upper[i] = pair ? e[1].get<double>() : e.get<double>();
+      if (!std::isfinite(bounds.lower[i]) || !std::isfinite(bounds.upper[i]))
+        fail(at, "must be finite (got " + e.dump() + ")");
+      if (!pair && !(bounds.upper[i] > 0)) fail(at, "must be > 0 (got " + e.dump() + ")");
+      if (!(bounds.lower[i] <= bounds.upper[i]))
+        fail(at, "needs lower <= upper (got " + e.dump() + ")");
+    }
+  }
+  if (enabled) c.ocp.control_bounds = bounds;
+}
+
+void parseConstraints(Params& p, Config& c) {
+  Params constraints = p.object("constraints");
+  parseTorqueBounds(constraints, c);
+  constraints.finish();
+}
+
 void parseInitialQ(Params& p, Config& c) {
   const int nv = c.arm->nv();
   if (nv != 7 && !p.has("initial_q")) fail("initial_q", "has no default for a model with nv != 7");
@@ -367,6 +405,7 @@ Config parseConfig(const nlohmann::json& doc, const std::string& base_dir) {
     c.duration_s = positive(p, "duration_s", c.duration_s, 3600);
     parseModel(p, base_dir, c);
     parseOcp(p, c);
+    parseConstraints(p, c);
     parseInitialQ(p, c);
     parseTask(p, c);
     parseDisturbance(p, c);
@@ -378,6 +417,15 @@ Config parseConfig(const nlohmann::json& doc, const std::string& base_dir) {
     throw InputError(e.what());
   }
 }
+
+namespace {
+nlohmann::json torqueBoundsJson(const ControlBounds& b) {
+  if (!b.enabled()) return {{"enabled", false}};
+  nlohmann::json limits = nlohmann::json::array();
+  for (int i = 0; i < b.lower.size(); ++i) limits.push_back({b.lower[i], b.upper[i]});
+  return {{"enabled", true}, {"limits_nm", limits}};
+}
+}  // namespace
 
 nlohmann::json toJson(const Config& c) {
   const CostWeights& w = c.ocp.weights;
@@ -405,6 +453,7 @@ nlohmann::json toJson(const Config& c) {
               {"torque_reg", w.torque_reg},
               {"state_w", toJson(w.state_w)},
               {"torque_w", toJson(w.torque_w)}}}}},
+          {"constraints", {{"torque", torqueBoundsJson(c.ocp.control_bounds)}}},
           {"initial_q", toJson(c.initial_q)},
           {"task",
            {{"center_m", toJson(c.task.center_m)},

@@ -15,6 +15,8 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kRecoveryHold_s = 0.1;
 const double kBaselineWindow_s = 0.5;
 const double kRecoveryFloor_mm = 10.0;
+// A cycle counts as violating a constraint above this (in the family's unit).
+const double kViolationThreshold = 1e-4;
 
 double mean(const std::vector<double>& v) {
   return v.empty() ? kNaN : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
@@ -135,15 +137,30 @@ nlohmann::json finiteOrNull(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
 }
 
+nlohmann::json violationMetrics(const std::vector<double>& violation, double dt_s) {
+  double integral = 0;
+  size_t violating = 0;
+  for (double v : violation) {
+    integral += v * dt_s;
+    violating += v > kViolationThreshold;
+  }
+  return {{"max_violation", finiteOrNull(maxOf(violation))},
+          {"violation_integral", finiteOrNull(integral)},
+          {"violating_fraction",
+           finiteOrNull(violation.empty() ? kNaN
+                                          : static_cast<double>(violating) / violation.size())}};
+}
+
 nlohmann::json cycleMetrics(const Config& config, const std::vector<CycleRecord>& cycles,
                             const std::vector<CycleRecord>& reference, double dt) {
   const double score_to_s = std::min(config.task.score_to_s, config.duration_s);
   const size_t from = std::min(cycleAt(config.task.score_from_s, dt), cycles.size());
   const size_t to = std::min(cycleAt(score_to_s, dt), cycles.size());
 
-  std::vector<double> error, total, ee, state, torque;
+  std::vector<double> error, total, ee, state, torque, torque_violation;
   for (size_t i = from; i < to; ++i) {
     const CycleRecord& c = cycles[i];
+    torque_violation.push_back(c.torque_violation_nm);
     error.push_back(c.tracking_error_mm);
     total.push_back(c.cost.total());
     ee.push_back(c.cost.ee_tracking);
@@ -192,6 +209,8 @@ nlohmann::json cycleMetrics(const Config& config, const std::vector<CycleRecord>
       {"deadline_misses", misses},
       {"torque_saturation_fraction",
        finiteOrNull(cycles.empty() ? kNaN : static_cast<double>(saturated) / cycles.size())}};
+  if (config.ocp.control_bounds.enabled())
+    m["constraints"]["torque"] = violationMetrics(torque_violation, dt);
   if (!config.disturbance.pushes.empty()) m["pushes"] = pushMetrics(config, cycles, reference, dt);
   return m;
 }

@@ -20,7 +20,16 @@ struct CycleRecord {
   Eigen::Vector3d force_n;     // the external force on the disturbance body
   bool deadline_miss = false;  // solve_time_us > the cycle's deadline
   bool saturated = false;      // the torque was clamped to its limits
+  // How far the commanded torque (before the plant's clamp) lies outside the
+  // OCP's control bounds, N m (0 without them).
+  double torque_violation_nm = 0;
 };
+
+// One constraint family's violation over the scored window, from its
+// per-cycle violation (>= 0): max_violation, violation_integral (the sum
+// times the cycle time dt_s) and violating_fraction (of the cycles, those
+// violating by more than 1e-4).
+nlohmann::json violationMetrics(const std::vector<double>& violation, double dt_s);
 
 // A JSON number, or null for NaN and infinities (an empty statistic), so a
 // metrics file never depends on how a writer spells a non-finite value.
@@ -32,7 +41,8 @@ double percentile(const std::vector<double>& sorted, double p);
 
 // tracking_error_mm, running_cost, solve_time_us, iterations_per_cycle,
 // time_per_iteration, deadline_misses, torque_saturation_fraction,
-// scored_window_s, scored_cycles and, for runs with pushes, pushes: each
+// scored_window_s, scored_cycles, constraints.<family> (violationMetrics)
+// for the constraint families the OCP has, and, for runs with pushes, pushes: each
 // push's response measured against `reference`, the same run without pushes.
 nlohmann::json cycleMetrics(const Config& config, const std::vector<CycleRecord>& cycles,
                             const std::vector<CycleRecord>& reference, double plant_dt_s);

@@ -67,6 +67,7 @@ Ocp::Ocp(std::shared_ptr<const DynamicsProvider> dynamics, OcpSettings settings)
   require(w.state_w.size() == 2 * n, "ocp.weights.state_w needs nx entries");
   require(w.torque_w.size() == n, "ocp.weights.torque_w needs nu entries");
   require(settings_.x_ref.size() == 2 * n, "ocp.x_ref needs nx entries");
+  checkControlBounds(settings_.control_bounds, n);
   for (double v : {w.ee_tracking, w.ee_tracking_terminal, w.ee_reaching, *w.ee_reaching_terminal,
                    w.state_reg, *w.state_reg_terminal, w.torque_reg})
     require(std::isfinite(v) && v >= 0, "ocp.weights: weights must be finite and >= 0");

@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "problems/control_bounds.h"
 #include "problems/dynamics.h"
 
 namespace mpc {
@@ -38,6 +39,7 @@ struct OcpSettings {
   double dt_s = 0.04;
   CostWeights weights;
   Vec x_ref;  // empty: (paper q0, 0)
+  ControlBounds control_bounds;  // empty: unbounded controls
 };
 
 // Fills the terminal weights left unset with their dt-scaled defaults; throws
@@ -66,7 +68,8 @@ struct NodeData {
 
 class Ocp {
  public:
-  // Throws std::invalid_argument naming the setting on a bad horizon, dt or weight size.
+  // Throws std::invalid_argument naming the setting on a bad horizon, dt, weight size
+  // or control bounds (checkControlBounds).
   Ocp(std::shared_ptr<const DynamicsProvider> dynamics, OcpSettings settings);
 
   int horizon() const { return settings_.horizon; }
@@ -76,6 +79,8 @@ class Ocp {
   // Every weight resolved (resolveDerivedWeights).
   const OcpSettings& settings() const { return settings_; }
   const DynamicsProvider& dynamics() const { return *dynamics_; }
+  // lower <= u_k <= upper on every running node, or empty (enabled() false).
+  const ControlBounds& controlBounds() const { return settings_.control_bounds; }
 
   // Throws std::invalid_argument on a wrong size or a non-finite entry.
   void setInitialState(const VecRef& x0);
