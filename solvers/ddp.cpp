@@ -64,8 +64,24 @@ void DdpSolver::increaseRegularisation() {
   reg_ = std::min(reg_ * settings_.reg_factor, settings_.reg_max);
 }
 
-bool DdpSolver::backwardPass(const Ocp& ocp) {
-  const int N = ocp.horizon(), nx = ocp.nx();
+bool DdpSolver::nodeStep(const Ocp&, const Vec&, const Mat& Quu, const Vec& Qu, const Mat& Qux,
+                         Vec& k, Mat& K, bool&) {
+  const int nx = static_cast<int>(Qux.cols());
+  Quu_llt_.compute(Quu);
+  if (Quu_llt_.info() != Eigen::Success) return false;
+  // One triangular solve for both right-hand sides is cheaper than two.
+  gains_.leftCols(nx) = -Qux;
+  gains_.col(nx) = -Qu;
+  Quu_llt_.solveInPlace(gains_);
+  K = gains_.leftCols(nx);
+  k = gains_.col(nx);
+  return true;
+}
+
+const ControlBounds& DdpSolver::bounds(const Ocp&) const { return unbounded(); }
+
+bool DdpSolver::backwardPass(const Ocp& ocp, const std::vector<Vec>& us) {
+  const int N = ocp.horizon();
   Vx_[N] = ocp.node(N).lx;
   Vxx_[N] = ocp.node(N).lxx;
   Vxx_[N].diagonal().array() += reg_;
@@ -88,20 +104,21 @@ bool DdpSolver::backwardPass(const Ocp& ocp) {
     Quu_.noalias() += fuT_Vxx_ * fu;
     Quu_.diagonal().array() += reg_;
 
-    Quu_llt_.compute(Quu_);
-    if (Quu_llt_.info() != Eigen::Success) return false;
-    // One triangular solve for both right-hand sides is cheaper than two.
-    gains_.leftCols(nx) = -Qux_;
-    gains_.col(nx) = -Qu_;
-    Quu_llt_.solveInPlace(gains_);
-    K_[k] = gains_.leftCols(nx);
-    k_[k] = gains_.col(nx);
+    bool clamped = false;
+    if (!nodeStep(ocp, us[k], Quu_, Qu_, Qux_, k_[k], K_[k], clamped)) return false;
     Quu_k_.noalias() = Quu_ * k_[k];
     d1_ += Qu_.dot(k_[k]);
     d2_ += k_[k].dot(Quu_k_);
 
+    // Vx = Qx + K^T Qu + Qux^T k + K^T Quu k; the last two cancel when k is
+    // the unconstrained minimiser. Vxx's update below holds for both: on the
+    // free rows K^T Quu K = -K^T Qux, and the clamped rows of K are zero.
     Vx_[k] = Qx_;
     Vx_[k].noalias() += K_[k].transpose() * Qu_;
+    if (clamped) {
+      Vx_[k].noalias() += Qux_.transpose() * k_[k];
+      Vx_[k].noalias() += K_[k].transpose() * Quu_k_;
+    }
     Qxx_.noalias() += Qux_.transpose() * K_[k];
     // Symmetrised so rounding does not accumulate an antisymmetric part over the horizon.
     Vxx_[k] = 0.5 * (Qxx_ + Qxx_.transpose());
@@ -122,6 +139,7 @@ double DdpSolver::forwardPass(Ocp& ocp, const Trajectory& t, double alpha) {
     dx_ = xs_try_[k] - t.xs[k];
     us_try_[k] = t.us[k] + alpha * k_[k];
     us_try_[k].noalias() += K_[k] * dx_;
+    clampToBounds(bounds(ocp), us_try_[k]);
     cost += ocp.step(k, xs_try_[k], us_try_[k], xs_try_[k + 1]);
     if (!std::isfinite(cost)) return cost;  // the rest of a blown-up rollout is wasted time
   }
@@ -138,6 +156,7 @@ SolveResult DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
   BudgetTracker tracker(budget, result);
   allocate(ocp);
   t.xs.resize(N + 1);
+  for (Vec& u : t.us) clampToBounds(bounds(ocp), u);
 
   Stopwatch clock;
   double cost = ocp.rollout(t.us, t.xs);
@@ -152,9 +171,7 @@ SolveResult DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
       ocp.calcDiff(t.xs, t.us, true);
       result.times.derivatives_us += clock.lap();
       ocp.gradient(grad_);
-      double squared = 0;
-      for (const Vec& g : grad_) squared += g.squaredNorm();
-      grad_norm = std::sqrt(squared);
+      grad_norm = projectedGradientNorm(bounds(ocp), t.us, grad_);
       derivatives_current = true;
       if (!std::isfinite(grad_norm)) {
         result.times.algebra_us += clock.lap();
@@ -163,10 +180,10 @@ SolveResult DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
       }
     }
     // Before the convergence test, so a converged solve returns gains at its solution.
-    bool direction = backwardPass(ocp);
+    bool direction = backwardPass(ocp, t.us);
     while (!direction && reg_ < settings_.reg_max) {
       increaseRegularisation();
-      direction = backwardPass(ocp);
+      direction = backwardPass(ocp, t.us);
     }
     result.times.algebra_us += clock.lap();
     if (tracker.converged(grad_norm)) break;

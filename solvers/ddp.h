@@ -21,6 +21,10 @@
 // Convergence is measured as for every other solver: |dJ/dU| from the OCP's
 // adjoint gradient at the current iterate.
 //
+// ddp-box (solvers/ddp_box.h) is this solver with its node step replaced:
+// nodeStep() below is the one place the two differ, with bounds() naming the
+// box the forward pass clamps the trial controls into.
+//
 // Warm start: the trajectory's us are the initial guess; its xs are ignored
 // and re-rolled out from the OCP's x0. The regularisation carries over from
 // one solve to the next (so an MPC loop keeps what the last solve learnt;
@@ -42,6 +46,9 @@ namespace mpc {
 
 class DdpSolver : public Solver {
  public:
+  DdpSolver() = default;
+  DdpSolver(const DdpSolver&) = delete;
+  DdpSolver& operator=(const DdpSolver&) = delete;
   std::string name() const override { return "ddp"; }
   // Keys: reg_init, reg_min, reg_max, reg_factor, th_accept, th_grad, alpha_min.
   void setParameters(const nlohmann::json& params) override;
@@ -52,6 +59,20 @@ class DdpSolver : public Solver {
   // N gains nu x nx from the last backward pass: at the returned iterate when
   // the solve converged, else at the iterate the last iteration started from.
   const std::vector<Mat>& feedbackGains() const override { return K_; }
+
+ protected:
+  // The step du = k + K dx of one node's quadratic model of the Q-function,
+  // from Quu (regularised), Qu and Qux at the node's control u. ddp's is the
+  // unconstrained minimiser, k = -Quu^-1 Qu, K = -Quu^-1 Qux, by one LLT.
+  // Returns false when Quu is not positive definite. Sets clamped when a
+  // constraint holds some direction of du: k is then not -Quu^-1 Qu, and the
+  // backward pass takes the value function's general update.
+  virtual bool nodeStep(const Ocp& ocp, const Vec& u, const Mat& Quu, const Vec& Qu,
+                        const Mat& Qux, Vec& k, Mat& K, bool& clamped);
+  // The control bounds the solver keeps: the warm start and every trial
+  // control are clamped into them, and the convergence test reads the
+  // gradient projected onto them (ddp: none).
+  virtual const ControlBounds& bounds(const Ocp& ocp) const;
 
  private:
   struct Settings {
@@ -66,9 +87,9 @@ class DdpSolver : public Solver {
 
   // Sizes the per-node storage for the OCP; allocates only when N, nx or nu change.
   void allocate(const Ocp& ocp);
-  // Gains, Vx, Vxx, d1, d2 from the OCP's last calcDiff; false when Quu + reg I
-  // is not positive definite or the value function is not finite.
-  bool backwardPass(const Ocp& ocp);
+  // Gains, Vx, Vxx, d1, d2 from the OCP's last calcDiff at controls us; false
+  // when Quu + reg I is not positive definite or the value function is not finite.
+  bool backwardPass(const Ocp& ocp, const std::vector<Vec>& us);
   // Rolls the trial (xs_try_, us_try_) out from x0 along step alpha; returns its cost.
   double forwardPass(Ocp& ocp, const Trajectory& t, double alpha);
   void increaseRegularisation();

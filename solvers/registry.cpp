@@ -6,6 +6,7 @@
 
 #include "solvers/agd.h"
 #include "solvers/ddp.h"
+#include "solvers/ddp_box.h"
 #include "solvers/gd.h"
 #include "solvers/ipopt.h"
 #include "solvers/nesterov.h"
@@ -18,6 +19,7 @@ const std::vector<std::pair<std::string, Factory>>& factories() {
   static const std::vector<std::pair<std::string, Factory>> table = {
       {"agd", [] { return std::make_unique<AgdSolver>(); }},
       {"ddp", [] { return std::make_unique<DdpSolver>(); }},
+      {"ddp-box", [] { return std::make_unique<DdpBoxSolver>(); }},
       {"gd", [] { return std::make_unique<GdSolver>(); }},
       {"ipopt", [] { return std::make_unique<IpoptSolver>(); }},
       {"nesterov", [] { return std::make_unique<NesterovSolver>(); }},
