@@ -17,6 +17,7 @@ void AgdSolver::setParameters(const nlohmann::json& params) {
   next.beta2 = p.number("adam_beta2", next.beta2, 0, 1 - 1e-12);
   next.eps = p.number("adam_eps", next.eps, 0, inf);
   next.reset_moments = p.boolean("reset_moments", next.reset_moments);
+  next.project_controls = p.boolean("project_controls", next.project_controls);
   p.finish();
   s_ = next;
 }
@@ -26,7 +27,8 @@ nlohmann::json AgdSolver::parameters() const {
           {"adam_beta1", s_.beta1},
           {"adam_beta2", s_.beta2},
           {"adam_eps", s_.eps},
-          {"reset_moments", s_.reset_moments}};
+          {"reset_moments", s_.reset_moments},
+          {"project_controls", s_.project_controls}};
 }
 
 void AgdSolver::reset() {
@@ -42,6 +44,8 @@ SolveResult AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
   resizeControls(ocp, v_);
   resizeControls(ocp, grad_);
   resizeControls(ocp, previous_us_);
+  const ControlBounds& bounds = s_.project_controls ? ocp.controlBounds() : unbounded();
+  for (Vec& u : t.us) clampToBounds(bounds, u);
 
   double cost = timedRollout(ocp, t.us, t.xs, result.times);
   result.initial_cost = cost;
@@ -49,6 +53,7 @@ SolveResult AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
   if (!std::isfinite(cost)) tracker.diverged();
   for (int k = 0; tracker.mayStart(); ++k) {
     grad_norm = timedGradient(ocp, t.xs, t.us, grad_, result.times);
+    if (bounds.enabled()) grad_norm = projectedGradientNorm(bounds, t.us, grad_);
     if (tracker.converged(grad_norm)) break;
     Stopwatch clock;
     const double m_scale = 1.0 / (1.0 - std::pow(s_.beta1, k + 2));
@@ -59,6 +64,7 @@ SolveResult AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
       previous_us_[n] = t.us[n];
       t.us[n].array() -=
           s_.alpha * (m_scale * m_[n].array()) / ((v_scale * v_[n].array()).sqrt() + s_.eps);
+      clampToBounds(bounds, t.us[n]);
     }
     result.times.algebra_us += clock.us();
     const double trial = timedRollout(ocp, t.us, t.xs, result.times);

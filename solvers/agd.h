@@ -7,6 +7,16 @@
 // out from x0; the moments m, v carry over from the previous solve (the
 // paper's MPC) unless reset_moments is set. reset(), or a change of the
 // horizon, zeroes them.
+//
+// project_controls: projected ADAM for the OCP's control bounds
+// (ocp.controlBounds()): the warm start and every step are clamped into the
+// box, u <- clamp(u - alpha m^/(sqrt(v^) + eps)), and the convergence test
+// reads the gradient projected onto the box. The moments keep the raw
+// gradient, unchanged by the projection: ADAM's step is then the same
+// function of the gradients as without bounds, and a joint held at its bound
+// leaves it as soon as its gradient turns (its m follows the gradient at
+// beta1's rate). Zeroing the moments at a bound was not measured. Without
+// bounds in the OCP the option does nothing.
 #pragma once
 
 #include "solvers/solver.h"
@@ -25,6 +35,7 @@ class AgdSolver : public Solver {
   struct Settings {  // the defaults are the paper's
     double alpha = 0.1, beta1 = 0.8, beta2 = 0.8, eps = 1e-8;
     bool reset_moments = false;
+    bool project_controls = false;
   };
   Settings s_;
   std::vector<Vec> m_, v_, grad_, previous_us_;

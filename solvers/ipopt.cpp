@@ -31,12 +31,11 @@ constexpr Number kNoBound = 2e19;
 // Ipopt visits and shared by the eval_* calls at that point.
 class OcpNlp : public Ipopt::TNLP {
  public:
-  OcpNlp(Ocp& ocp, const Trajectory& start, bool gauss_newton, bool torque_bounds,
-         BudgetTracker& tracker, SolveResult& result)
+  OcpNlp(Ocp& ocp, const Trajectory& start, bool gauss_newton, BudgetTracker& tracker,
+         SolveResult& result)
       : ocp_(ocp),
         start_(start),
         gauss_newton_(gauss_newton),
-        torque_bounds_(torque_bounds),
         tracker_(tracker),
         result_(result),
         N_(ocp.horizon()),
@@ -62,11 +61,11 @@ class OcpNlp : public Ipopt::TNLP {
 
   bool get_bounds_info(Index, Number* x_l, Number* x_u, Index m, Number* g_l,
                        Number* g_u) override {
-    const ArmModel& model = ocp_.dynamics().model();
+    const ControlBounds& bounds = ocp_.controlBounds();
     for (int k = 0; k < N_; ++k) {
       for (int i = 0; i < nu_; ++i) {
-        x_l[uIndex(k) + i] = torque_bounds_ ? model.torqueLower()[i] : -kNoBound;
-        x_u[uIndex(k) + i] = torque_bounds_ ? model.torqueUpper()[i] : kNoBound;
+        x_l[uIndex(k) + i] = bounds.enabled() ? bounds.lower[i] : -kNoBound;
+        x_u[uIndex(k) + i] = bounds.enabled() ? bounds.upper[i] : kNoBound;
       }
       std::fill_n(x_l + xIndex(k + 1), nx_, -kNoBound);
       std::fill_n(x_u + xIndex(k + 1), nx_, kNoBound);
@@ -213,15 +212,22 @@ class OcpNlp : public Ipopt::TNLP {
     return !wall_clock_stop_;
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Index, const Number* w, const Number*,
-                         const Number*, Index, const Number*, const Number*, Number,
+  void finalize_solution(Ipopt::SolverReturn, Index, const Number* w, const Number* z_L,
+                         const Number* z_U, Index, const Number*, const Number*, Number,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     final_us_.resize(N_);
-    for (int k = 0; k < N_; ++k) final_us_[k] = Eigen::Map<const Vec>(w + uIndex(k), nu_);
+    bound_multipliers_.resize(N_);
+    for (int k = 0; k < N_; ++k) {
+      final_us_[k] = Eigen::Map<const Vec>(w + uIndex(k), nu_);
+      bound_multipliers_[k] =
+          Eigen::Map<const Vec>(z_L + uIndex(k), nu_) - Eigen::Map<const Vec>(z_U + uIndex(k), nu_);
+    }
   }
 
-  // Ipopt's last iterate's controls; empty when Ipopt ended without one.
+  // Ipopt's last iterate's controls and z_L - z_U of their bounds; empty
+  // when Ipopt ended without one.
   const std::vector<Vec>& finalControls() const { return final_us_; }
+  const std::vector<Vec>& boundMultipliers() const { return bound_multipliers_; }
   bool stoppedByWallClock() const { return wall_clock_stop_; }
   // The exception an OCP evaluation threw, if one did.
   std::exception_ptr error() const { return error_; }
@@ -300,7 +306,7 @@ class OcpNlp : public Ipopt::TNLP {
 
   Ocp& ocp_;
   const Trajectory& start_;
-  const bool gauss_newton_, torque_bounds_;
+  const bool gauss_newton_;
   BudgetTracker& tracker_;
   SolveResult& result_;
   const int N_, nx_, nu_, block_;
@@ -312,7 +318,7 @@ class OcpNlp : public Ipopt::TNLP {
   double kkt_error_ = std::numeric_limits<double>::quiet_NaN();  // unknown before iter 0
   std::exception_ptr error_;
   bool wall_clock_stop_ = false;
-  std::vector<Vec> final_us_;
+  std::vector<Vec> final_us_, bound_multipliers_;
 };
 
 SolveStatus toSolveStatus(Ipopt::ApplicationReturnStatus s, bool wall_clock_stop) {
@@ -345,24 +351,22 @@ void IpoptSolver::setParameters(const nlohmann::json& params) {
     throw std::invalid_argument(p.keyPath("hessian") +
                                 ": must be \"gauss-newton\" or \"limited-memory\" (got \"" +
                                 hessian + "\")");
-  const bool torque_bounds = p.boolean("torque_bounds", false);
   const int verbosity = p.integer("verbosity", 0, 0, 12);
   p.finish();
   gauss_newton_ = hessian == "gauss-newton";
-  torque_bounds_ = torque_bounds;
   verbosity_ = verbosity;
   app_.reset();
 }
 
 nlohmann::json IpoptSolver::parameters() const {
   return {{"hessian", gauss_newton_ ? "gauss-newton" : "limited-memory"},
-          {"torque_bounds", torque_bounds_},
           {"verbosity", verbosity_}};
 }
 
 SolveResult IpoptSolver::solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) {
   SolveResult result;
   BudgetTracker tracker(budget, result);
+  bound_multipliers_.clear();
   resizeControls(ocp, trajectory.us);
   trajectory.xs.resize(ocp.horizon() + 1);
   result.initial_cost = timedRollout(ocp, trajectory.us, trajectory.xs, result.times);
@@ -389,7 +393,7 @@ SolveResult IpoptSolver::solve(Ocp& ocp, Trajectory& trajectory, const Budget& b
   // two are the same.
   options.SetNumericValue("acceptable_tol", tol);
 
-  auto* nlp = new OcpNlp(ocp, trajectory, gauss_newton_, torque_bounds_, tracker, result);
+  auto* nlp = new OcpNlp(ocp, trajectory, gauss_newton_, tracker, result);
   const Ipopt::SmartPtr<Ipopt::TNLP> owner = nlp;
   const Ipopt::ApplicationReturnStatus ipopt_status = app_->ipopt->OptimizeTNLP(owner);
   if (nlp->error()) std::rethrow_exception(nlp->error());
@@ -403,6 +407,7 @@ SolveResult IpoptSolver::solve(Ocp& ocp, Trajectory& trajectory, const Budget& b
     const double rolled = timedRollout(ocp, nlp->finalControls(), xs, result.times);
     if (std::isfinite(rolled)) {
       trajectory.us = nlp->finalControls();
+      bound_multipliers_ = nlp->boundMultipliers();
       trajectory.xs = std::move(xs);
       cost = rolled;
     } else {

@@ -5,7 +5,7 @@
 //               initial state, a constant, not a variable tied by a constraint
 //   constraints x_{k+1} - f(x_k, u_k) = 0,  k = 0..N-1
 //   objective   J = sum_k dt l(x_k, u_k) + l_N(x_N)   (ocp.step, ocp.terminalCost)
-//   bounds      u_k within the motors' ctrlrange, with "torque_bounds"
+//   bounds      lower <= u_k <= upper, the OCP's controlBounds() when it has them
 //
 // Gradients and constraint Jacobians are the OCP's exact first derivatives;
 // the Jacobian's sparsity is the identity and dense f_x, f_u blocks only.
@@ -50,13 +50,18 @@ class IpoptSolver : public Solver {
   ~IpoptSolver() override;
 
   std::string name() const override { return "ipopt"; }
-  // {"hessian": "gauss-newton" | "limited-memory", "torque_bounds": bool,
+  // {"hessian": "gauss-newton" | "limited-memory",
   //  "verbosity": 0..12 (Ipopt's print_level; 0 prints nothing)}
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
   SolveResult solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
   // Nothing carries over: each solve starts Ipopt's multipliers afresh.
   void reset() override {}
+  // The control bounds' multipliers z_L - z_U of the last solve's returned
+  // solution (N vectors of nu, zero without bounds; empty when the solve
+  // returned its warm start): at a converged bounded optimum
+  // dJ/du_k = z_L - z_U, with z_L (u - lower) = z_U (upper - u) = 0.
+  const std::vector<Vec>& boundMultipliers() const { return bound_multipliers_; }
 
  private:
   // Ipopt's application object, kept across solves because creating one
@@ -64,8 +69,8 @@ class IpoptSolver : public Solver {
   struct Application;
 
   bool gauss_newton_ = true;
-  bool torque_bounds_ = false;
   int verbosity_ = 0;
+  std::vector<Vec> bound_multipliers_;
   std::unique_ptr<Application> app_;  // null until the first solve after setParameters
 };
 

@@ -1,12 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <regex>
-#include <sstream>
 #include <stdexcept>
 
 #include "problems/analytic.h"
+#include "solvers/ipopt.h"
 #include "solvers/registry.h"
 #include "tests/support.h"
 
@@ -108,25 +106,21 @@ TEST(Ipopt, WarmStartAtTheOptimumNeedsNoFurtherProgress) {
   EXPECT_NEAR(second.cost, first.cost, 1e-9 * first.cost);
 }
 
-// The arm with every motor limited to 5 N m, far below the gravity torque of
-// the shoulder joints, so the optimum must saturate some of them.
-std::shared_ptr<const mpc::ArmModel> weakArm(double limit) {
-  std::ifstream in(mpc::test::arm()->path());
-  std::stringstream xml;
-  xml << in.rdbuf();
-  const std::string path = testing::TempDir() + "iiwa14_weak.xml";
-  std::ofstream(path) << std::regex_replace(
-      xml.str(), std::regex("ctrlrange=\"[^\"]*\""),
-      "ctrlrange=\"" + std::to_string(-limit) + " " + std::to_string(limit) + "\"");
-  return mpc::ArmModel::load(path);
+// The paper OCP with every control bounded to +-5 N m, far below the
+// gravity torque of the shoulder joints, so the optimum must saturate some.
+mpc::Ocp boundedOcp(double limit) {
+  auto ocp = circleOcp();
+  mpc::OcpSettings settings = ocp.settings();
+  settings.control_bounds = {mpc::Vec::Constant(ocp.nu(), -limit),
+                             mpc::Vec::Constant(ocp.nu(), limit)};
+  mpc::Ocp bounded(mpc::makeDynamicsProvider("analytic", mpc::test::arm()), settings);
+  for (int k = 0; k <= ocp.horizon(); ++k) bounded.setTarget(k, ocp.target(k));
+  return bounded;
 }
 
-TEST(Ipopt, TorqueBoundsHoldAndSomeAreActive) {
+TEST(Ipopt, ControlBoundsHoldAndSomeAreActive) {
   const double limit = 5.0;
-  const auto model = weakArm(limit);
-  ASSERT_DOUBLE_EQ(model->torqueUpper()[1], limit);
-
-  auto free = circleOcp(model);
+  auto free = circleOcp();
   auto unbounded = gravityGuess(free);
   const auto free_result = mpc::makeSolver("ipopt")->solve(free, unbounded, budget(500, 1e-8));
   ASSERT_EQ(free_result.status, mpc::SolveStatus::Converged);
@@ -134,21 +128,48 @@ TEST(Ipopt, TorqueBoundsHoldAndSomeAreActive) {
   for (const auto& u : unbounded.us) largest = std::max(largest, u.cwiseAbs().maxCoeff());
   ASSERT_GT(largest, limit) << "the unconstrained optimum must exceed the limit";
 
-  auto ocp = circleOcp(model);
+  auto ocp = boundedOcp(limit);
   auto trajectory = gravityGuess(ocp);
-  const auto result = mpc::makeSolver("ipopt", {{"torque_bounds", true}})
-                          ->solve(ocp, trajectory, budget(500, 1e-8));
+  const auto result = mpc::makeSolver("ipopt")->solve(ocp, trajectory, budget(500, 1e-8));
   EXPECT_EQ(result.status, mpc::SolveStatus::Converged);
   int active = 0;
   for (const auto& u : trajectory.us) {
-    EXPECT_LE((u - model->torqueUpper()).maxCoeff(), 1e-8);
-    EXPECT_LE((model->torqueLower() - u).maxCoeff(), 1e-8);
-    for (int i = 0; i < u.size(); ++i)
-      active += std::abs(u[i] - model->torqueUpper()[i]) <= 1e-6 ||
-                std::abs(u[i] - model->torqueLower()[i]) <= 1e-6;
+    EXPECT_LE(u.cwiseAbs().maxCoeff(), limit + 1e-8);
+    active += (u.cwiseAbs().array() >= limit - 1e-6).count();
   }
   EXPECT_GT(active, 0);
   EXPECT_GT(result.cost, free_result.cost);
+}
+
+// At Ipopt's bounded optimum the single-shooting KKT conditions hold with
+// Ipopt's bound multipliers z = z_L - z_U: dJ/du = z (stationarity), z >= 0
+// on lower bounds and <= 0 on upper ones, z (u - bound) = 0 (complementarity).
+TEST(Ipopt, BoundedOptimumSatisfiesKktWithItsBoundMultipliers) {
+  const double limit = 5.0;
+  auto ocp = boundedOcp(limit);
+  auto trajectory = gravityGuess(ocp);
+  mpc::IpoptSolver solver;
+  ASSERT_EQ(solver.solve(ocp, trajectory, budget(500, 1e-10)).status,
+            mpc::SolveStatus::Converged);
+  std::vector<mpc::Vec> xs(ocp.horizon() + 1), grad(ocp.horizon());
+  ocp.rollout(trajectory.us, xs);
+  ocp.calcDiff(xs, trajectory.us, false);
+  ocp.gradient(grad);
+  ASSERT_EQ(solver.boundMultipliers().size(), grad.size());
+  int active = 0;
+  for (int k = 0; k < ocp.horizon(); ++k) {
+    const mpc::Vec& u = trajectory.us[k];
+    const mpc::Vec& z = solver.boundMultipliers()[k];
+    for (int i = 0; i < ocp.nu(); ++i) {
+      EXPECT_NEAR(grad[k][i], z[i], 1e-6) << "node " << k << " joint " << i;
+      // z > 0 pushes up from the lower bound, z < 0 down from the upper one.
+      const double gap = z[i] >= 0 ? u[i] + limit : limit - u[i];
+      EXPECT_GE(gap, -1e-9);
+      EXPECT_LE(std::abs(z[i]) * gap, 1e-6) << "node " << k << " joint " << i;
+      active += std::abs(z[i]) > 1e-3;
+    }
+  }
+  EXPECT_GT(active, 0);
 }
 
 TEST(Ipopt, IterationBudgetStopsAfterExactlyThatManyIterations) {
@@ -251,11 +272,10 @@ TEST(Ipopt, BadParametersThrowNamingTheKey) {
   };
   EXPECT_NE(message({{"hesian", "gauss-newton"}}).find("hesian"), std::string::npos);
   EXPECT_NE(message({{"hessian", "newton"}}).find("hessian"), std::string::npos);
-  EXPECT_NE(message({{"torque_bounds", 1}}).find("torque_bounds"), std::string::npos);
   EXPECT_NE(message({{"verbosity", 13}}).find("verbosity"), std::string::npos);
 
   const nlohmann::json params = {
-      {"hessian", "limited-memory"}, {"torque_bounds", true}, {"verbosity", 3}};
+      {"hessian", "limited-memory"}, {"verbosity", 3}};
   EXPECT_EQ(mpc::makeSolver("ipopt", params)->parameters(), params);
 }
 
