@@ -17,6 +17,7 @@ import argparse
 import glob
 import os
 
+import constraints
 import fidelity
 import robustness
 from common import fail, read_csv, read_json, solver_order, study_solvers
@@ -520,6 +521,7 @@ def write_report(outdir):
             parts += ["Per push: peak deviation from the same run without pushes, and the time "
                       "from the push's end until the deviation stays below its threshold.",
                       push_table(runs)]
+    parts += constraints.section(all_runs)
     parts += fidelity.section(all_runs)
     parts += robustness.section(os.path.join(outdir, "robustness"))
     parts.append("## Convergence study (`mpcbench solve`, open loop from u = g(q0))")

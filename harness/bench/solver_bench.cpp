@@ -1,4 +1,5 @@
-// Per-solver microbenchmarks on the paper OCP (configs/circle.json): one
+// Per-solver microbenchmarks on the paper OCP (configs/circle.json; ddp-box on
+// configs/circle-torque-limited.json): one
 // iteration of each solver, one rollout, the cost derivatives, Ipopt to
 // tolerance, and one plant step. Per-iteration benchmarks time a warm solve
 // of kIterations from the same starting point and report the time per
@@ -25,8 +26,8 @@ constexpr double kLookAhead_s = 0.2;
 // open-loop rollout that diverges for the first-order solvers, as the
 // authors' AGD does: the per-iteration cost could not be timed.
 struct PaperProblem {
-  explicit PaperProblem(int horizon)
-      : config(loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/circle.json",
+  explicit PaperProblem(int horizon, const std::string& config_file = "circle.json")
+      : config(loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/" + config_file,
                           {"ocp.horizon=" + std::to_string(horizon),
                            "ocp.dt_s=" + std::to_string(kLookAhead_s / horizon)})),
         problem(openLoopProblem(config)),
@@ -38,8 +39,10 @@ struct PaperProblem {
   Trajectory& guess;
 };
 
+// ddp-box times its box QP on the torque-limited circle, whose bounds bind
+// there; without them its iteration is ddp's.
 void iteration(benchmark::State& state, const std::string& name, int horizon) {
-  PaperProblem problem(horizon);
+  PaperProblem problem(horizon, name == "ddp-box" ? "circle-torque-limited.json" : "circle.json");
   auto solver = makeSolver(name);
   SolveTimes split;
   for (auto _ : state) {
