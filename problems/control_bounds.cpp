@@ -34,15 +34,17 @@ double projectedGradientNorm(const ControlBounds& b, const std::vector<Vec>& us,
                              const std::vector<Vec>& grad) {
   double squared = 0;
   for (size_t k = 0; k < grad.size(); ++k) {
-    if (!b.enabled()) {
-      squared += grad[k].squaredNorm();
-      continue;
-    }
-    for (int i = 0; i < grad[k].size(); ++i) {
+    // A node without a held component takes the plain norm's own sum, so
+    // the measure is the unbounded one bit for bit while no bound holds.
+    double free_squared = 0;
+    bool held_any = false;
+    for (int i = 0; b.enabled() && i < grad[k].size(); ++i) {
       const double g = grad[k][i], u = us[k][i];
       const bool held = (u <= b.lower[i] && g > 0) || (u >= b.upper[i] && g < 0);
-      if (!held) squared += g * g;
+      held_any = held_any || held;
+      if (!held) free_squared += g * g;
     }
+    squared += held_any ? free_squared : grad[k].squaredNorm();
   }
   return std::sqrt(squared);
 }

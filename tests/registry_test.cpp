@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "solvers/registry.h"
@@ -24,12 +25,13 @@ TEST(Registry, EverySolversResolvedParametersAreAValidConfiguration) {
   }
 }
 
-// Every default changed to another valid value: halved numbers, flipped flags.
+// Every default changed to another valid value: halved numbers (integers at
+// least 1), flipped flags.
 nlohmann::json changed(const nlohmann::json& params) {
   nlohmann::json out = params;
   for (auto& [key, value] : out.items()) {
     if (value.is_boolean()) value = !value.get<bool>();
-    else if (value.is_number_integer()) value = value.get<int>() / 2;
+    else if (value.is_number_integer()) value = std::max(value.get<int>() / 2, 1);
     else if (value.is_number()) value = 0.5 * value.get<double>();
   }
   return out;
