@@ -18,6 +18,7 @@ import argparse
 import glob
 import os
 
+import constraints
 import fidelity
 import frontier
 import robustness
@@ -522,6 +523,7 @@ def write_report(outdir):
             parts += ["Per push: peak deviation from the same run without pushes, and the time "
                       "from the push's end until the deviation stays below its threshold.",
                       push_table(runs)]
+    parts += constraints.section(all_runs)
     parts += fidelity.section(all_runs)
     parts += robustness.section(os.path.join(outdir, "robustness"))
     parts += frontier.section(os.path.join(outdir, "frontier"))
