@@ -74,7 +74,7 @@ ProblemTimings timeProblems(const Config& c, const SolverConfig& config,
         Trajectory t = p.warm;
         solver->reset();
         Stopwatch clock;
-        const SolveResult result = solver->solve(ocp, t, Budget{k, 0, 0});
+        const SolveResult& result = solver->solve(ocp, t, Budget{k, 0, 0});
         const double us = clock.us();
         if (result.iterations != k) {
           std::ostringstream why;

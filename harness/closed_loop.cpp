@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "harness/build_info.h"
 #include "harness/calibration.h"
@@ -78,6 +79,7 @@ struct Simulation {
   nlohmann::json budget, warmup, status_counts = nlohmann::json::object();
   bool feedback_used = false;
   std::vector<SampledProblem> problems;  // of the cycles asked for that the run reached
+  long cycles = 0;  // completed, whether their records were kept or not
 };
 
 // What a simulation is asked for beyond its config.
@@ -88,6 +90,8 @@ struct SimulationRequest {
   // The reference run without pushes reuses its run's count.
   int calibrated_iterations = 0;
   std::vector<size_t> sample_cycles;  // ascending: the cycles whose problems to keep
+  bool keep_records = true;  // false: no time series (a soak's 600 000 cycles)
+  std::function<void(const CycleRecord&)> on_cycle;  // each cycle's record, when set
 };
 
 // Problems sampled per run: for the equal_compute calibration (from its
@@ -169,7 +173,7 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
 
   if (c.solver.warmup_iterations > 0) {
     Stopwatch clock;
-    const SolveResult warm =
+    const SolveResult& warm =
         solver->solve(ocp, traj, Budget{c.solver.warmup_iterations, 0, c.solver.warmup_tolerance});
     sim.warmup = solveJson(warm, clock.us());
     if (warm.status == SolveStatus::Diverged) diverge(0, "the warm-up solve diverged");
@@ -226,9 +230,14 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
   // real-time driver would (configs/README.md, deadlines).
   const bool timed = b.mode != BudgetMode::Iterations;
   std::array<long, 5> status_counts{};
-  sim.records.reserve(cycles);
-  sim.torques_nm.reserve(cycles * nv);
-  sim.positions_rad.reserve(cycles * nv);
+  if (request.keep_records) {
+    sim.records.reserve(cycles);
+    sim.torques_nm.reserve(cycles * nv);
+    sim.positions_rad.reserve(cycles * nv);
+  }
+  CycleRecord unkept;  // the record of a cycle when none are kept
+  // Sized before the loop, so that a sampled cycle copies into storage it has.
+  sim.problems.assign(request.sample_cycles.size(), {0, x, traj});
   size_t next_sample = 0;
   Progress progress(request.progress, request.label, c.duration_s);
 
@@ -244,12 +253,14 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
     setNodeTargets(ocp, c.task, t);
     if (next_sample < request.sample_cycles.size() &&
         request.sample_cycles[next_sample] == static_cast<size_t>(i)) {
-      sim.problems.push_back({t, measured, traj});
-      ++next_sample;
+      SampledProblem& p = sim.problems[next_sample++];
+      p.t_s = t;
+      p.x0 = measured;
+      p.warm = traj;
     }
 
     Stopwatch clock;
-    const SolveResult result = solver->solve(ocp, traj, budget);
+    const SolveResult& result = solver->solve(ocp, traj, budget);
     const double solve_us = clock.us();
     ++status_counts[static_cast<int>(result.status)];
     if (result.status == SolveStatus::Diverged) {
@@ -276,7 +287,7 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
     }
     const Vec& applied = actuator.apply(u);
 
-    CycleRecord& r = sim.records.emplace_back();
+    CycleRecord& r = request.keep_records ? sim.records.emplace_back() : unkept;
     r.t_s = t;
     r.target_m = targetAt(c.task, t);
     r.ee_m = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
@@ -288,15 +299,20 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
     r.force_n = pushForceAt(c.disturbance, t);
     r.deadline_miss = solve_us > deadline_us;
     r.saturated = saturated;
-    sim.torques_nm.insert(sim.torques_nm.end(), applied.data(), applied.data() + nv);
-    sim.positions_rad.insert(sim.positions_rad.end(), x.data(), x.data() + nv);
+    if (request.keep_records) {
+      sim.torques_nm.insert(sim.torques_nm.end(), applied.data(), applied.data() + nv);
+      sim.positions_rad.insert(sim.positions_rad.end(), x.data(), x.data() + nv);
+    }
 
     mju_copy(d->ctrl, applied.data(), nv);
     mju_copy3(d->xfrc_applied + 6 * body, r.force_n.data());
     mj_step2(m, d);
     if (plantDiverged(d, nv)) diverge(i, "the plant's state went bad (MuJoCo reset it)");
+    ++sim.cycles;
+    if (request.on_cycle) request.on_cycle(r);
     progress.update(t + plant_dt);
   }
+  sim.problems.resize(next_sample);
   for (int s = 0; s < static_cast<int>(status_counts.size()); ++s)
     if (status_counts[s] > 0)
       sim.status_counts[toString(static_cast<SolveStatus>(s))] = status_counts[s];
@@ -324,6 +340,7 @@ RunResult runClosedLoop(const Config& c, const RunOptions& options) {
   request.progress = options.progress;
   request.label = label;
   request.sample_cycles = evenlySpaced(0, cycleCount(c.duration_s, plant_dt), kSampledProblems);
+  request.on_cycle = options.on_cycle;
   Simulation sim = simulate(c, request);
   // After the run, so that its timing does not share the machine with the loop's.
   nlohmann::json per_iteration_fit = perIterationFit(c, sim.problems);
@@ -371,6 +388,24 @@ RunResult runClosedLoop(const Config& c, const RunOptions& options) {
   run.torques_nm = std::move(sim.torques_nm);
   run.positions_rad = std::move(sim.positions_rad);
   return run;
+}
+
+LoopOutcome runLoop(const Config& c, const RunOptions& options) {
+  SimulationRequest request;
+  request.progress = options.progress;
+  request.label = c.scenario + "/" + c.solver.name;
+  request.keep_records = false;
+  request.on_cycle = options.on_cycle;
+  Simulation sim = simulate(c, request);
+  LoopOutcome out;
+  out.cycles = sim.cycles;
+  out.diverged = sim.diverged;
+  out.diverged_at = sim.diverged_at;
+  out.cause = sim.cause;
+  out.budget = sim.budget;
+  out.warmup = sim.warmup;
+  out.status_counts = sim.status_counts;
+  return out;
 }
 
 }  // namespace mpc

@@ -3,6 +3,7 @@
 // configs/README.md describes the cycle, the deadline rule and every metric.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -14,6 +15,10 @@ namespace mpc {
 
 struct RunOptions {
   bool progress = false;  // report progress on stderr
+  // Called with each cycle's record at the end of the cycle (the plant
+  // stepped), when set: what the soak samples and the allocation test counts
+  // between. It must not allocate for a run to allocate nothing per cycle.
+  std::function<void(const CycleRecord&)> on_cycle;
 };
 
 struct RunResult {
@@ -32,5 +37,17 @@ struct RunResult {
 // is a result, not an error. Throws std::runtime_error when an equal_compute
 // calibration cannot fit its line.
 RunResult runClosedLoop(const Config& config, const RunOptions& options = {});
+
+// The loop alone, for runs too long to keep: no record is kept (memory does
+// not grow with the cycles), so no metrics, no reference run and no
+// per-iteration fit; each record goes to options.on_cycle.
+struct LoopOutcome {
+  long cycles = 0;  // completed
+  bool diverged = false;
+  long diverged_at = -1;
+  std::string cause;
+  nlohmann::json budget, warmup, status_counts;  // as in the metrics file
+};
+LoopOutcome runLoop(const Config& config, const RunOptions& options);
 
 }  // namespace mpc

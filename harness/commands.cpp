@@ -28,7 +28,9 @@ RunOutput runCommand(const std::string& config_path, const std::vector<std::stri
                  "mpcbench: wall_clock mode: each cycle's solve also stops after "
                  "solver.budget.iterations = %d iterations (raise it to let the deadline decide)\n",
                  config.solver.budget.iterations);
-  RunResult run = runClosedLoop(config, RunOptions{progress});
+  RunOptions options;
+  options.progress = progress;
+  RunResult run = runClosedLoop(config, options);
   run.metrics["time_series"] = std::filesystem::path(result.time_series_path).filename().string();
   // The CSV first: a metrics file that exists always has its time series.
   writeFilesAtomically({{result.time_series_path,

@@ -34,8 +34,8 @@ void AgdSolver::reset() {
   v_.clear();
 }
 
-SolveResult AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
-  SolveResult result;
+const SolveResult& AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
+  SolveResult& result = result_;
   BudgetTracker tracker(budget, result);
   if (s_.reset_moments || static_cast<int>(m_.size()) != ocp.horizon()) reset();
   resizeControls(ocp, m_);

@@ -18,7 +18,7 @@ class AgdSolver : public Solver {
   std::string name() const override { return "agd"; }
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
-  SolveResult solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
+  const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
   void reset() override;
 
  private:
@@ -28,6 +28,7 @@ class AgdSolver : public Solver {
   };
   Settings s_;
   std::vector<Vec> m_, v_, grad_, previous_us_;
+  SolveResult result_;  // solve() returns it
 };
 
 }  // namespace mpc

@@ -6,11 +6,14 @@ namespace mpc {
 
 BudgetTracker::BudgetTracker(const Budget& budget, SolveResult& result)
     : budget_(budget), result_(result) {
-  result_.status = SolveStatus::MaxIterations;
-  result_.iterations = 0;
-  result_.trace.clear();
-  result_.trace.reserve(std::max(budget.iterations, 0));
-  result_.times = SolveTimes{};
+  // A fresh result in the storage of the last one: the trace keeps its
+  // capacity, so a solver reusing its result allocates once, for its longest
+  // budget.
+  std::vector<IterationRecord> trace = std::move(result_.trace);
+  trace.clear();
+  trace.reserve(std::max(budget.iterations, 0));
+  result_ = SolveResult{};
+  result_.trace = std::move(trace);
 }
 
 bool BudgetTracker::mayStart() {

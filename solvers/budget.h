@@ -30,7 +30,8 @@ class Stopwatch {
 // Drives a solve: `while (tracker.mayStart()) { ...; tracker.record(cost, g); }`.
 class BudgetTracker {
  public:
-  // Clears result and reserves its trace, so the loop does not allocate.
+  // Resets result (its trace's capacity kept) and reserves the trace for the
+  // budget's iterations, so the loop does not allocate.
   BudgetTracker(const Budget& budget, SolveResult& result);
   // Whether another iteration fits; when not, sets the status and returns false.
   // The first iteration always runs.

@@ -128,13 +128,13 @@ double DdpSolver::forwardPass(Ocp& ocp, const Trajectory& t, double alpha) {
   return cost + ocp.terminalCost(xs_try_[N]);
 }
 
-SolveResult DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
+const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
   const int N = ocp.horizon();
   if (static_cast<int>(t.us.size()) != N ||
       std::any_of(t.us.begin(), t.us.end(), [&](const Vec& u) { return u.size() != ocp.nu(); }))
     throw std::invalid_argument("trajectory.us: needs " + std::to_string(N) + " controls of " +
                                 std::to_string(ocp.nu()) + " entries");
-  SolveResult result;
+  SolveResult& result = result_;
   BudgetTracker tracker(budget, result);
   allocate(ocp);
   t.xs.resize(N + 1);

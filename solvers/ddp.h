@@ -47,7 +47,7 @@ class DdpSolver : public Solver {
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
   // Throws std::invalid_argument when trajectory.us is not N controls of nu entries.
-  SolveResult solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
+  const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
   void reset() override { reg_ = settings_.reg_init; }
   // N gains nu x nx from the last backward pass: at the returned iterate when
   // the solve converged, else at the iterate the last iteration started from.
@@ -85,6 +85,7 @@ class DdpSolver : public Solver {
   Mat gains_;  // [K k] while they are solved for
   Vec Qx_, Qu_, Quu_k_, dx_;
   Eigen::LLT<Mat> Quu_llt_;
+  SolveResult result_;  // solve() returns it
 };
 
 }  // namespace mpc

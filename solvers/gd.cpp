@@ -26,8 +26,8 @@ nlohmann::json GdSolver::parameters() const {
           {"max_backtracks", s_.max_backtracks}};
 }
 
-SolveResult GdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
-  SolveResult result;
+const SolveResult& GdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
+  SolveResult& result = result_;
   BudgetTracker tracker(budget, result);
   resizeControls(ocp, grad_);
   resizeControls(ocp, trial_us_);

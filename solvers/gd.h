@@ -15,7 +15,7 @@ class GdSolver : public Solver {
   std::string name() const override { return "gd"; }
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
-  SolveResult solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
+  const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
   void reset() override {}
 
  private:
@@ -26,6 +26,7 @@ class GdSolver : public Solver {
   };
   Settings s_;
   std::vector<Vec> grad_, trial_us_, trial_xs_;
+  SolveResult result_;  // solve() returns it
 };
 
 }  // namespace mpc

@@ -360,8 +360,8 @@ nlohmann::json IpoptSolver::parameters() const {
           {"verbosity", verbosity_}};
 }
 
-SolveResult IpoptSolver::solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) {
-  SolveResult result;
+const SolveResult& IpoptSolver::solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) {
+  SolveResult& result = result_;
   BudgetTracker tracker(budget, result);
   resizeControls(ocp, trajectory.us);
   trajectory.xs.resize(ocp.horizon() + 1);

@@ -54,7 +54,7 @@ class IpoptSolver : public Solver {
   //  "verbosity": 0..12 (Ipopt's print_level; 0 prints nothing)}
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
-  SolveResult solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
+  const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
   // Nothing carries over: each solve starts Ipopt's multipliers afresh.
   void reset() override {}
 
@@ -67,6 +67,7 @@ class IpoptSolver : public Solver {
   bool torque_bounds_ = false;
   int verbosity_ = 0;
   std::unique_ptr<Application> app_;  // null until the first solve after setParameters
+  SolveResult result_;  // solve() returns it
 };
 
 }  // namespace mpc

@@ -43,8 +43,8 @@ nlohmann::json NesterovSolver::parameters() const {
   return {{"alpha", alpha_}, {"restart", restartName(restart_)}};
 }
 
-SolveResult NesterovSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
-  SolveResult result;
+const SolveResult& NesterovSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
+  SolveResult& result = result_;
   BudgetTracker tracker(budget, result);
   const int N = ocp.horizon();
   for (auto* v : {&grad_, &y_us_, &next_us_}) resizeControls(ocp, *v);

@@ -21,7 +21,7 @@ class NesterovSolver : public Solver {
   std::string name() const override { return "nesterov"; }
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
-  SolveResult solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
+  const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
   void reset() override {}
 
  private:
@@ -29,6 +29,7 @@ class NesterovSolver : public Solver {
   double alpha_ = kDefaultAlpha;
   Restart restart_ = Restart::Gradient;
   std::vector<Vec> grad_, y_us_, y_xs_, next_us_, next_xs_;
+  SolveResult result_;  // solve() returns it
 };
 
 }  // namespace mpc

@@ -59,7 +59,10 @@ class Solver {
   // Improves the warm start in place under the budget. On return the
   // trajectory is finite, feasible (xs rolled out from the OCP's x0) and
   // the best the solver has: a diverging iterate is never returned.
-  virtual SolveResult solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) = 0;
+  // The result is the solver's own, overwritten by its next solve (copy it to
+  // keep it): its trace keeps its capacity, so that a solve of no more
+  // iterations than an earlier one allocates no result.
+  virtual const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) = 0;
   // Forgets what carries over between warm-started solves.
   virtual void reset() = 0;
   // Feedback gains K_k (u = u_k + K_k (x - x_k)) of the last solve; empty if none.

@@ -48,7 +48,7 @@ void iteration(benchmark::State& state, const std::string& name, int horizon) {
     // (AGD's moments, DDP's regularisation) would otherwise make later solves
     // differ from the first, and diverge in some and not in others.
     solver->reset();
-    const SolveResult r = solver->solve(problem.ocp, t, Budget{kIterations});
+    const SolveResult& r = solver->solve(problem.ocp, t, Budget{kIterations});
     // A solve that stopped early (diverged, failed) has no time per iteration:
     // its elapsed time is a partial iteration plus the recovery rollouts.
     if (r.iterations < kIterations) {

@@ -1,14 +1,15 @@
 // Heap allocations per control cycle after the warm-up: every allocation
 // of this binary is counted (a replaced operator new, and malloc wrapped at
-// link time for Eigen, which allocates with malloc), over closed loops of two
-// lengths. The warm-up, the sampled problems and the metrics are the same for
-// both, so the difference is what the extra cycles allocated. A binary of its
-// own: the replaced operator new would otherwise hold for every unit test.
+// link time for Eigen, which allocates with malloc) between the end of the
+// loop's first cycle and the end of its last (RunOptions::on_cycle), so the
+// warm-up, the calibration and the metrics are outside the count and every
+// cycle after the first inside it, the sampled problems' among them. A binary
+// of its own: the replaced operator new would otherwise hold for every unit
+// test.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
-#include <iostream>
 #include <new>
 
 #include "harness/closed_loop.h"
@@ -76,46 +77,47 @@ void* __wrap_realloc(void* p, std::size_t size) {
 namespace mpc {
 namespace {
 
-const std::string kCircle = std::string(MPC_SOURCE_DIR) + "/configs/circle.json";
+const std::string kDisturbance = std::string(MPC_SOURCE_DIR) + "/configs/disturbance.json";
 
-// Allocations of one closed loop of the circle (its config loaded beforehand).
-long allocationsOfARun(const std::string& solver, int iterations, double duration_s) {
-  const Config c = loadConfig(kCircle, {"duration_s=" + std::to_string(duration_s),
-                                        "solver.name=" + solver,
-                                        "solver.budget.iterations=" + std::to_string(iterations)});
-  const long before = allocations.load();
-  const RunResult run = runClosedLoop(c);
-  const long count = allocations.load() - before;
+// Allocations in the cycles after the first of a closed loop of the
+// disturbance scenario, 0.3 s (300 cycles, 100 of them sampled for
+// per_iteration_fit) with one push in it.
+long allocationsAfterTheFirstCycle(const std::string& solver, int iterations) {
+  const Config c =
+      loadConfig(kDisturbance, {"duration_s=0.3", "solver.name=" + solver,
+                                "solver.budget.iterations=" + std::to_string(iterations),
+                                R"(disturbance.pushes=[{"start_s": 0.1, "duration_s": 0.1,)"
+                                R"( "force_n": [0, 30, 0]}])"});
+  long first = -1, last = -1;
+  RunOptions options;
+  options.on_cycle = [&](const CycleRecord&) {
+    last = allocations.load();
+    if (first < 0) first = last;
+  };
+  const RunResult run = runClosedLoop(c, options);
   EXPECT_EQ(run.metrics["status"], "ok") << solver;
-  return count;
+  EXPECT_EQ(run.cycles.size(), 300u) << solver;
+  return last - first;
 }
 
-// Per cycle, between runs of 300 and 600 cycles (each over 100, the problems
-// sampled for per_iteration_fit). A first run takes what is allocated once
-// per process.
-double allocationsPerCycle(const std::string& solver, int iterations) {
-  allocationsOfARun(solver, iterations, 0.3);
-  const long shorter = allocationsOfARun(solver, iterations, 0.3);
-  const long longer = allocationsOfARun(solver, iterations, 0.6);
-  std::cout << solver << ": " << shorter << " allocations in 300 cycles, " << longer
-            << " in 600\n";
-  return static_cast<double>(longer - shorter) / 300;
+TEST(Allocation, AgdAllocatesNothingPerCycleAfterTheFirst) {
+  EXPECT_EQ(allocationsAfterTheFirstCycle("agd", 8), 0);
 }
 
-// The goal is none (below one in 100 cycles: a vector the metrics grow by
-// doubling allocates once more in the longer run). Measured: 2.05 per cycle
-// for both solvers, so in what they share: each solve's SolveResult reserves
-// its trace (BudgetTracker), and one more in the loop itself. Until both are
-// gone the bound holds the count where it is, so that no new one comes in.
-const double kPerCycle = 2.05 + 0.01;
-
-TEST(Allocation, AgdAllocatesNoMorePerCycleAfterTheWarmUpThanMeasured) {
-  EXPECT_LT(allocationsPerCycle("agd", 8), kPerCycle);
+TEST(Allocation, DdpAllocatesNothingPerCycleAfterTheFirst) {
+  EXPECT_EQ(allocationsAfterTheFirstCycle("ddp", 2), 0);
 }
 
-TEST(Allocation, DdpAllocatesNoMorePerCycleAfterTheWarmUpThanMeasured) {
-  EXPECT_LT(allocationsPerCycle("ddp", 2), kPerCycle);
+TEST(Allocation, GdAllocatesNothingPerCycleAfterTheFirst) {
+  EXPECT_EQ(allocationsAfterTheFirstCycle("gd", 8), 0);
 }
+
+TEST(Allocation, NesterovAllocatesNothingPerCycleAfterTheFirst) {
+  EXPECT_EQ(allocationsAfterTheFirstCycle("nesterov", 8), 0);
+}
+
+// Ipopt allocates inside its own solve (its NLP, its linear solver's
+// factors), which the suite cannot change: not counted.
 
 }  // namespace
 }  // namespace mpc
