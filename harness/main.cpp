@@ -3,12 +3,14 @@
 // 2 bad input (command line, config, --set, files), with a one-line message.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <csignal>
 #include <iostream>
 #include <sstream>
 
 #include "harness/commands.h"
 #include "harness/config.h"
 #include "harness/render.h"
+#include "harness/soak.h"
 
 namespace {
 
@@ -22,6 +24,9 @@ int error(const std::string& what, int code) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A result past the file size limit (ulimit -f) is a failed write with its
+  // one-line error (EFBIG) and no file left, not a process killed mid-write.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"Closed-loop MPC benchmark: AGD, DDP and friends on a torque-controlled arm."};
   app.require_subcommand(1);
   app.footer(
@@ -51,6 +56,14 @@ int main(int argc, char** argv) {
                    "comma-separated solver names (default: all; repeatable)")
       ->allow_extra_args(false);
   solve->add_option("--out", out, "output file (default results/latest/<config stem>-solve.json)");
+  CLI::App* soak = app.add_subcommand(
+      "soak", "a long run under seeded random pushes, memory and solve time sampled (JSON)");
+  common(soak);
+  mpc::SoakOptions soak_options;
+  soak->add_option("--out", out, "result file (JSON)")->required();
+  soak->add_option("--seed", soak_options.seed, "seeds the random pushes (default 1)");
+  soak->add_option("--sample-s", soak_options.sample_s,
+                   "simulated seconds per sample (default 10)");
   CLI::App* list = app.add_subcommand("list", "list solvers, scenarios and dynamics providers");
   CLI::App* render = app.add_subcommand(
       "render", "replay a run in MuJoCo offscreen (EGL) to an H.264 MP4 through ffmpeg");
@@ -69,13 +82,14 @@ int main(int argc, char** argv) {
     // CLI11 says "A subcommand is required" for `mpcbench foo` too.
     const std::string first = argc > 1 ? argv[1] : "";
     bool known = false;
-    for (const CLI::App* sub : {run, solve, list, render}) known |= first == sub->get_name();
+    for (const CLI::App* sub : {run, solve, soak, list, render})
+      known |= first == sub->get_name();
     if (!first.empty() && first[0] != '-' && !known)
-      return error("unknown command '" + first + "' (valid: run, solve, list, render)", 2);
+      return error("unknown command '" + first + "' (valid: run, solve, soak, list, render)", 2);
     return error(std::string(e.what()) + " (see mpcbench --help)", 2);
   }
   if (out.empty() && (run->count("--out") > 0 || solve->count("--out") > 0 ||
-                      render->count("--out") > 0))
+                      soak->count("--out") > 0 || render->count("--out") > 0))
     return error("--out: must name a file (got an empty path)", 2);
   try {
     if (*run) {
@@ -90,6 +104,8 @@ int main(int argc, char** argv) {
         for (std::string name; std::getline(names, name, ',');) solvers.push_back(name);
       }
       std::cout << mpc::solveCommand(config, solvers, overrides, out) << "\n";
+    } else if (*soak) {
+      std::cout << mpc::soakCommand(config, overrides, out, soak_options) << "\n";
     } else if (*render) {
       mpc::renderCommand(metrics, out, render_options);
       std::cout << out << "\n";

@@ -276,7 +276,8 @@ TEST_F(Cli, DefaultOutputIsResultsLatestUnderTheWorkingDirectory) {
 
 TEST_F(Cli, CommandLineErrorsAreOneLineExitingTwo) {
   std::vector<std::pair<std::string, std::string>> cases = {
-      {"frobnicate", "mpcbench: unknown command 'frobnicate' (valid: run, solve, list, render)\n"},
+      {"frobnicate",
+       "mpcbench: unknown command 'frobnicate' (valid: run, solve, soak, list, render)\n"},
       {"run", "mpcbench: config is required (see mpcbench --help)\n"},
       {"run configs/circle.json --bogus",
        "mpcbench: The following argument was not expected: --bogus (see mpcbench --help)\n"},
