@@ -93,8 +93,12 @@ target_link_libraries(microbench PRIVATE mpc_harness benchmark::benchmark)
 add_library(mpc_fuzz_inputs STATIC tests/fuzz/inputs.cpp)
 target_link_libraries(mpc_fuzz_inputs PUBLIC mpc_harness)
 if(MPC_FUZZ)
-  foreach(target config model)
-    add_executable(fuzz_${target} tests/fuzz/${target}_fuzz.cpp)
+  # One target per tests/fuzz/NAME_fuzz.cpp (make fuzz runs each).
+  file(GLOB FUZZ_SOURCES CONFIGURE_DEPENDS tests/fuzz/*_fuzz.cpp)
+  foreach(source ${FUZZ_SOURCES})
+    get_filename_component(target ${source} NAME_WE)
+    string(REGEX REPLACE "_fuzz$" "" target ${target})
+    add_executable(fuzz_${target} ${source})
     target_link_libraries(fuzz_${target} PRIVATE mpc_fuzz_inputs)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   endforeach()
@@ -126,16 +130,17 @@ add_test(NAME Gate.FailsOnADegradedSolver
   COMMAND sh -c "! /usr/bin/python3 harness/gate.py --mpcbench $<TARGET_FILE:mpcbench> --override agd:solver.budget.iterations=1 --override agd:solver.params.alpha=1e-4 > ${CMAKE_CURRENT_BINARY_DIR}/gate-degraded.log 2>&1 && grep -q 'FAIL circle-agd tracking_error_mm.rms' ${CMAKE_CURRENT_BINARY_DIR}/gate-degraded.log"
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 
-# The gate file's fuzz loop replays its corpus (make fuzz runs the loop itself).
-add_test(NAME FuzzCorpus.EveryGateInputLoadsOrIsRejectedWithExitTwo
-  COMMAND /usr/bin/python3 tests/fuzz/gate_fuzz.py --seconds 0
+# The Python fuzz loop replays its targets' corpora, the gate and sweep files'
+# (make fuzz runs the loop itself).
+add_test(NAME FuzzCorpus.EveryGateAndSweepInputLoadsOrIsRejectedInOneLine
+  COMMAND /usr/bin/python3 tests/fuzz/file_fuzz.py --seconds 0
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 
 # plots/report.py's verdicts (quality, cost per iteration) on synthetic metrics.
 add_test(NAME Report.Verdicts COMMAND /usr/bin/python3 tests/report_test.py
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 # Python alone, no C++ of the suite: make test-asan leaves them out.
-set_tests_properties(Report.Verdicts FuzzCorpus.EveryGateInputLoadsOrIsRejectedWithExitTwo
+set_tests_properties(Report.Verdicts FuzzCorpus.EveryGateAndSweepInputLoadsOrIsRejectedInOneLine
   PROPERTIES LABELS python)
 
 # harness/sweep.py: the grid and zip expansions, bad sweep files, and a tiny
@@ -143,4 +148,11 @@ set_tests_properties(Report.Verdicts FuzzCorpus.EveryGateInputLoadsOrIsRejectedW
 add_test(NAME Sweep.ExpandsRunsAndCollects COMMAND /usr/bin/python3 tests/sweep_test.py
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(Sweep.ExpandsRunsAndCollects PROPERTIES
+  ENVIRONMENT MPCBENCH=$<TARGET_FILE:mpcbench>)
+
+# Faults survived: a sweep killed with SIGKILL midway and rerun, writes that
+# fail (ulimit -f); ~20 s.
+add_test(NAME Faults.KilledRunsResumeAndFailedWritesLeaveNoFile
+  COMMAND /usr/bin/python3 tests/faults_test.py WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(Faults.KilledRunsResumeAndFailedWritesLeaveNoFile PROPERTIES
   ENVIRONMENT MPCBENCH=$<TARGET_FILE:mpcbench>)

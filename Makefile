@@ -13,7 +13,7 @@ DEB_PACKAGES := cmake g++ make git pkg-config libeigen3-dev libmujoco-dev coinor
   libqhull-dev libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg
 PYTHON := /usr/bin/python3
 
-.PHONY: deps build test test-asan test-slurm fuzz bench reproduce robustness gate gate-update clean
+.PHONY: deps build test test-asan test-slurm fuzz bench reproduce robustness soak gate gate-update clean
 
 deps:
 	@missing=$$(for p in $(DEB_PACKAGES); do \
@@ -54,12 +54,13 @@ test-asan: deps
 	$(SANITIZER_ENV) ctest --test-dir $(ASAN_BUILD) -j $(JOBS) --output-on-failure --timeout 1200 \
 	  --label-exclude python
 
-# libFuzzer (clang) on the config loader and the model loader, FUZZ_S seconds
-# each, new inputs kept in $(FUZZ_BUILD)/corpus, crashes in
-# $(FUZZ_BUILD)/artifacts; then the gate file's Python fuzz loop. A crash
-# fails the target; make test replays the committed corpora.
+# libFuzzer (clang) on each tests/fuzz/NAME_fuzz.cpp (the config and model
+# loaders), FUZZ_S seconds each, new inputs kept in $(FUZZ_BUILD)/corpus,
+# crashes in $(FUZZ_BUILD)/artifacts; then the Python fuzz loop on each of its
+# targets (the gate and sweep files, tests/fuzz/file_fuzz.py). A crash fails
+# the target; make test replays the committed corpora.
 FUZZ_S ?= 60
-FUZZ_TARGETS := config model
+FUZZ_TARGETS := $(patsubst tests/fuzz/%_fuzz.cpp,%,$(wildcard tests/fuzz/*_fuzz.cpp))
 fuzz: DEB_PACKAGES += clang-14 libclang-rt-14-dev
 fuzz: deps
 	@cmake -S . -B $(FUZZ_BUILD) $(SANITIZER_FLAGS) -DCMAKE_CXX_COMPILER=clang++-14 -DMPC_FUZZ=ON \
@@ -68,14 +69,15 @@ fuzz: deps
 	@failed=; for t in $(FUZZ_TARGETS); do \
 	  mkdir -p $(FUZZ_BUILD)/corpus/$$t $(FUZZ_BUILD)/artifacts/$$t; \
 	  $(SANITIZER_ENV) $(FUZZ_BUILD)/fuzz_$$t -max_total_time=$(FUZZ_S) -timeout=10 \
-	    -dict=tests/fuzz/$$t.dict -artifact_prefix=$(FUZZ_BUILD)/artifacts/$$t/ \
+	    $$([ -f tests/fuzz/$$t.dict ] && echo -dict=tests/fuzz/$$t.dict) \
+	    -artifact_prefix=$(FUZZ_BUILD)/artifacts/$$t/ \
 	    $(FUZZ_BUILD)/corpus/$$t tests/fuzz/corpus/$$t > $(FUZZ_BUILD)/fuzz_$$t.log 2>&1 \
 	    || { failed="$$failed $$t"; tail -n 40 $(FUZZ_BUILD)/fuzz_$$t.log; }; \
 	  echo "fuzz_$$t: $$(grep -E '^Done [0-9]+ runs' $(FUZZ_BUILD)/fuzz_$$t.log || echo crashed)," \
 	    "$$(ls $(FUZZ_BUILD)/artifacts/$$t | wc -l) crash inputs in $(FUZZ_BUILD)/artifacts/$$t"; \
 	done; \
-	$(PYTHON) tests/fuzz/gate_fuzz.py --seconds $(FUZZ_S) --artifacts $(FUZZ_BUILD)/artifacts/gate \
-	  || failed="$$failed gate"; \
+	$(PYTHON) tests/fuzz/file_fuzz.py --seconds $(FUZZ_S) --artifacts $(FUZZ_BUILD)/artifacts \
+	  || failed="$$failed file_fuzz"; \
 	if [ -n "$$failed" ]; then echo "make fuzz: crashes in:$$failed" >&2; exit 1; fi
 
 gate: build
@@ -108,6 +110,19 @@ robustness: build
 	$(PYTHON) plots/robustness.py $(LATEST)/robustness --out $(LATEST)/figures
 	@if [ -d $(LATEST)/runs ]; then $(PYTHON) plots/report.py $(LATEST); \
 	else echo "make robustness: figures in $(LATEST)/figures; make reproduce adds the section to REPORT.md"; fi
+
+# Soak: 10 minutes of simulated time (600 000 cycles at 1 kHz) of the
+# disturbance scenario under seeded random pushes, agd at 8 iterations and ddp
+# at 2, one after the other (1 to 3 min of wall time each), into
+# $(LATEST)/soak/SOLVER.json: resident memory and the solve-time p99 every
+# 10 s; then their slopes. Not part of make test.
+SOAK_RUNS := agd:8 ddp:2
+soak: build
+	@for r in $(SOAK_RUNS); do \
+	  $(BUILD)/mpcbench soak configs/disturbance.json --set solver.name=$${r%:*} \
+	    --set solver.budget.iterations=$${r#*:} --set duration_s=600 --seed 1 \
+	    --out $(LATEST)/soak/$${r%:*}.json || exit 1; done
+	$(PYTHON) plots/soak_slopes.py $(foreach r,$(SOAK_RUNS),$(LATEST)/soak/$(firstword $(subst :, ,$(r))).json)
 
 # A sweep as a Slurm job array on a one-node cluster started here (as root:
 # installs slurm-wlm and munge when missing), against the same sweep run

@@ -32,6 +32,11 @@ std::string writeNew(const std::string& tmp, const std::string& content) {
     if (n < 0 && errno != EINTR) why = std::strerror(errno);
     if (n > 0) done += static_cast<size_t>(n);
   }
+  // Flushed before the rename: a write error that the filesystem reports
+  // only when the data goes out (a full disk under delayed allocation, NFS)
+  // fails here, and a crash after the rename leaves the new content rather
+  // than an empty file.
+  if (why.empty() && fsync(fd) != 0) why = std::strerror(errno);
   if (close(fd) != 0 && why.empty()) why = std::strerror(errno);
   if (!why.empty()) unlink(tmp.c_str());
   return why;

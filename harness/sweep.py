@@ -189,7 +189,7 @@ def load(path):
             doc = json.load(f)
     except OSError as e:
         raise SweepError(f"cannot be read: {e.strerror}")
-    except ValueError as e:
+    except (ValueError, RecursionError) as e:  # RecursionError: nesting too deep
         raise SweepError(f"malformed JSON: {e}")
     return expand(check(doc))
 

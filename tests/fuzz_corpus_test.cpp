@@ -5,6 +5,8 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "tests/fuzz/inputs.h"
@@ -30,18 +32,33 @@ std::string contents(const fs::path& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-TEST(FuzzCorpus, EveryConfigInputLoadsOrIsBadInputNamingTheFile) {
-  const auto files = corpus("config");
-  ASSERT_FALSE(files.empty());
-  for (const fs::path& file : files)
-    EXPECT_NO_THROW(fuzz::loadConfigBytes(contents(file))) << file;
+// Each libFuzzer target's corpus through its loader (tests/fuzz/inputs.h): a
+// new target is its NAME_fuzz.cpp and a line here.
+const std::pair<const char*, void (*)(std::string_view)> kTargets[] = {
+    {"config", fuzz::loadConfigBytes},
+    {"model", fuzz::loadModelBytes},
+};
+
+TEST(FuzzCorpus, EveryLibFuzzerInputLoadsOrIsAnErrorNamingTheFile) {
+  for (const auto& [target, load] : kTargets) {
+    const auto files = corpus(target);
+    EXPECT_FALSE(files.empty()) << target;
+    for (const fs::path& file : files) EXPECT_NO_THROW(load(contents(file))) << file;
+  }
 }
 
-TEST(FuzzCorpus, EveryModelInputLoadsOrIsAnErrorNamingTheFile) {
-  const auto files = corpus("model");
-  ASSERT_FALSE(files.empty());
-  for (const fs::path& file : files)
-    EXPECT_NO_THROW(fuzz::loadModelBytes(contents(file))) << file;
+TEST(FuzzCorpus, EveryLibFuzzerTargetHasItsCorpusReplayed) {
+  const std::string suffix = "_fuzz";  // NAME_fuzz.cpp, as CMakeLists.txt builds them
+  for (const auto& entry : fs::directory_iterator(fs::path(MPC_SOURCE_DIR) / "tests/fuzz")) {
+    const std::string stem = entry.path().stem().string();
+    if (entry.path().extension() != ".cpp" || stem.size() <= suffix.size() ||
+        stem.substr(stem.size() - suffix.size()) != suffix)
+      continue;
+    const std::string target = stem.substr(0, stem.size() - suffix.size());
+    EXPECT_TRUE(std::any_of(std::begin(kTargets), std::end(kTargets),
+                            [&](const auto& t) { return target == t.first; }))
+        << entry.path() << " has no line in kTargets";
+  }
 }
 
 }  // namespace
