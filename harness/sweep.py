@@ -240,7 +240,7 @@ def read(path):
             return json.load(f)
     except OSError as e:
         raise SweepError(f"cannot be read: {e.strerror}")
-    except ValueError as e:
+    except (ValueError, RecursionError) as e:  # RecursionError: nesting too deep
         raise SweepError(f"malformed JSON: {e}")
 
 

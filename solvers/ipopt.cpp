@@ -363,8 +363,8 @@ nlohmann::json IpoptSolver::parameters() const {
           {"verbosity", verbosity_}};
 }
 
-SolveResult IpoptSolver::solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) {
-  SolveResult result;
+const SolveResult& IpoptSolver::solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) {
+  SolveResult& result = result_;
   BudgetTracker tracker(budget, result);
   bound_multipliers_.clear();
   resizeControls(ocp, trajectory.us);
