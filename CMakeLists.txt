@@ -62,7 +62,7 @@ add_library(mpc_solvers STATIC ${SOLVER_SOURCES})
 target_link_libraries(mpc_solvers PUBLIC mpc_problems nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::IPOPT)
 
-file(GLOB HARNESS_SOURCES CONFIGURE_DEPENDS harness/*.cpp)
+file(GLOB HARNESS_SOURCES CONFIGURE_DEPENDS harness/*.cpp harness/tasks/*.cpp)
 list(REMOVE_ITEM HARNESS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/harness/main.cpp)
 add_library(mpc_harness STATIC ${HARNESS_SOURCES})
 target_link_libraries(mpc_harness PUBLIC mpc_solvers PRIVATE OpenGL::EGL)

@@ -8,6 +8,7 @@
 #include "harness/config.h"
 #include "harness/open_loop.h"
 #include "harness/output.h"
+#include "harness/tasks/registry.h"
 #include "solvers/registry.h"
 
 namespace mpc {
@@ -71,6 +72,8 @@ std::string listText() {
   for (const auto& n : solverNames()) text += " " + n;
   text += "\nscenarios:";
   for (const char* n : kScenarioNames) text += std::string(" ") + n;
+  text += "\ntasks:";
+  for (const auto& n : taskTypeNames()) text += " " + n;
   text += "\nproviders:";
   for (const char* n : kDynamicsProviderNames) text += std::string(" ") + n;
   // The models are the files themselves, so a model added there is listed

@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 
+#include "harness/config_keys.h"
+#include "harness/model_defaults.h"
 #include "harness/plant.h"
 #include "solvers/params.h"
 #include "solvers/registry.h"
@@ -29,15 +31,8 @@ std::vector<Push> defaultPushes() {
           {13.0, 1.0, {20, -20, 20}}};
 }
 
-std::string show(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-[[noreturn]] void fail(const std::string& key_path, const std::string& what) {
-  throw InputError(key_path + ": " + what);
-}
+using keys::fail;
+using keys::show;
 
 template <size_t N>
 std::string joined(const char* const (&names)[N]) {
@@ -55,40 +50,14 @@ std::string oneOf(Params& p, const std::string& key, const std::string& fallback
   fail(p.keyPath(key), "unknown " + what + " '" + value + "' (valid: " + joined(names) + ")");
 }
 
-// Params::number takes closed ranges; dt, durations and deadlines must be > 0.
-double positive(Params& p, const std::string& key, double fallback, double max) {
-  const double x = p.number(key, fallback, -kInf, kInf);
-  if (!(x > 0 && x <= max))
-    fail(p.keyPath(key), "must be in (0, " + show(max) + "] (got " + show(x) + ")");
-  return x;
-}
-
-Vec vector(Params& p, const std::string& key, const Vec& fallback, int size) {
-  const nlohmann::json& j = p.raw(key);
-  if (j.is_null()) return fallback;
-  if (!j.is_array() || static_cast<int>(j.size()) != size)
-    fail(p.keyPath(key),
-         "must be an array of " + std::to_string(size) + " numbers (got " + j.dump() + ")");
-  Vec v(size);
-  for (int i = 0; i < size; ++i) {
-    if (!j[i].is_number())
-      fail(p.keyPath(key) + "[" + std::to_string(i) + "]",
-           "must be a number (got " + j[i].dump() + ")");
-    v[i] = j[i].get<double>();
-  }
-  return v;
-}
+using keys::positive;
+using keys::vector;
 
 nlohmann::json toJson(const Eigen::Ref<const Eigen::VectorXd>& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
 }
 
-std::string resolvePath(const std::string& path, const std::string& base_dir) {
-  namespace fs = std::filesystem;
-  fs::path p(path);
-  if (p.is_relative()) p = fs::path(base_dir.empty() ? "." : base_dir) / p;
-  return fs::absolute(p).lexically_normal().string();
-}
+using keys::resolvePath;
 
 // A per-dof value: one number for every dof or an array of nv, each >= 0.
 Vec perDof(Params& p, const std::string& key, int nv) {
@@ -170,6 +139,12 @@ void parsePlant(Params& p, const std::string& base_dir, Config& c) {
     c.arm = editedArm(*c.arm, [&](mjModel* m) { scaleMasses(m, plant.ocp_mass_scale); });
 }
 
+// A key a model must give a value for, from its defaults file or the config.
+std::string noModelDefault(const Config& c) {
+  return "required: no default for the model " + c.model + " (its defaults file " +
+         modelDefaultsPath(c.model) + " has none, configs/README.md \"Model defaults\")";
+}
+
 void parseModel(Params& p, const std::string& base_dir, Config& c) {
   c.model = resolvePath(p.string("model", kDefaultModel), base_dir);
   c.ee_site = p.string("ee_site", c.ee_site);
@@ -204,9 +179,8 @@ void parseOcp(Params& p, Config& c) {
     cw.state_reg_terminal = w.number("state_reg_terminal", 0, 0, kInf);
   cw.torque_reg = w.number("torque_reg", cw.torque_reg, 0, kInf);
   const int nv = c.arm->nv();
-  if (nv != 7 && !w.has("state_w"))
-    fail(w.keyPath("state_w"), "has no default for a model with nv != 7");
-  cw.state_w = vector(w, "state_w", nv == 7 ? paperStateWeights() : Vec(), 2 * nv);
+  if (!w.has("state_w")) fail(w.keyPath("state_w"), noModelDefault(c));
+  cw.state_w = vector(w, "state_w", Vec(), 2 * nv);
   cw.torque_w = vector(w, "torque_w", Vec::Ones(nv), nv);
   for (int i = 0; i < 2 * nv; ++i)
     if (!(cw.state_w[i] >= 0))
@@ -221,8 +195,8 @@ void parseOcp(Params& p, Config& c) {
 
 void parseInitialQ(Params& p, Config& c) {
   const int nv = c.arm->nv();
-  if (nv != 7 && !p.has("initial_q")) fail("initial_q", "has no default for a model with nv != 7");
-  c.initial_q = vector(p, "initial_q", nv == 7 ? paperInitialConfiguration() : Vec(), nv);
+  if (!p.has("initial_q")) fail("initial_q", noModelDefault(c));
+  c.initial_q = vector(p, "initial_q", Vec(), nv);
   const mjModel* m = c.arm->mj();
   for (int j = 0; j < m->njnt; ++j) {
     const double* range = m->jnt_range + 2 * j;
@@ -237,12 +211,18 @@ void parseInitialQ(Params& p, Config& c) {
   c.ocp.x_ref.head(nv) = c.initial_q;
 }
 
-void parseTask(Params& p, Config& c) {
+void parseTask(Params& p, const std::string& base_dir, Config& c) {
   Params t = p.object("task");
   TaskConfig& task = c.task;
-  task.center_m = vector(t, "center_m", task.center_m, 3);
-  task.radius_m = t.number("radius_m", task.radius_m, 0, 10);
-  task.omega_rad_s = t.number("omega_rad_s", task.omega_rad_s, -1000, 1000);
+  task.type = t.string("type", task.type);
+  try {
+    task.motion = makeTask(task.type, t, base_dir);
+  } catch (const std::invalid_argument& e) {
+    // The type's own keys name themselves; an unknown type is the key's.
+    const std::string what = e.what();
+    if (what.rfind("unknown task type", 0) == 0) fail(t.keyPath("type"), what);
+    throw;
+  }
   task.start_s = t.number("start_s", task.start_s, 0, kInf);
   task.score_from_s =
       t.number("score_from_s", task.start_s < c.duration_s ? task.start_s : 0.0, 0, kInf);
@@ -274,7 +254,10 @@ void parseTask(Params& p, Config& c) {
 void parseDisturbance(Params& p, Config& c) {
   Params d = p.object("disturbance");
   DisturbanceConfig& dist = c.disturbance;
-  dist.body = d.string("body", dist.body);
+  // Without a default of the model's, the pushes act where the tracked site is.
+  const mjModel* ocp_model = c.arm->mj();
+  const char* site_body = mj_id2name(ocp_model, mjOBJ_BODY, ocp_model->site_bodyid[c.arm->eeSite()]);
+  dist.body = d.string("body", site_body ? site_body : "");
   // The plant is what is pushed.
   const int body = mj_name2id(c.plant_arm->mj(), mjOBJ_BODY, dist.body.c_str());
   if (body < 0)
@@ -358,8 +341,17 @@ size_t cycleAt(double t_s, double timestep_s) {
   return static_cast<size_t>(std::max(0.0, std::ceil(t_s / timestep_s - 1e-9)));
 }
 
-Config parseConfig(const nlohmann::json& doc, const std::string& base_dir) {
+Config parseConfig(const nlohmann::json& config_doc, const std::string& base_dir) {
   try {
+    // The model's defaults file under the document (a `model` that is not a
+    // string is an error the parse below reports).
+    const nlohmann::json model = config_doc.is_object()
+                                     ? config_doc.value("model", nlohmann::json(kDefaultModel))
+                                     : nlohmann::json();
+    const nlohmann::json doc =
+        model.is_string()
+            ? withModelDefaults(config_doc, resolvePath(model.get<std::string>(), base_dir))
+            : config_doc;
     Params p(doc, "");
     Config c;
     c.label = p.string("label", c.label);
@@ -368,7 +360,7 @@ Config parseConfig(const nlohmann::json& doc, const std::string& base_dir) {
     parseModel(p, base_dir, c);
     parseOcp(p, c);
     parseInitialQ(p, c);
-    parseTask(p, c);
+    parseTask(p, base_dir, c);
     parseDisturbance(p, c);
     parseSolver(p, c);
     p.finish();
@@ -386,7 +378,7 @@ nlohmann::json toJson(const Config& c) {
     pushes.push_back(
         {{"start_s", p.start_s}, {"duration_s", p.duration_s}, {"force_n", toJson(p.force_n)}});
   const BudgetConfig& b = c.solver.budget;
-  return {{"label", c.label},
+  nlohmann::json j = {{"label", c.label},
           {"scenario", c.scenario},
           {"duration_s", c.duration_s},
           {"model", c.model},
@@ -407,9 +399,7 @@ nlohmann::json toJson(const Config& c) {
               {"torque_w", toJson(w.torque_w)}}}}},
           {"initial_q", toJson(c.initial_q)},
           {"task",
-           {{"center_m", toJson(c.task.center_m)},
-            {"radius_m", c.task.radius_m},
-            {"omega_rad_s", c.task.omega_rad_s},
+           {{"type", c.task.type},
             {"start_s", c.task.start_s},
             {"score_from_s", c.task.score_from_s},
             {"score_to_s", c.task.score_to_s},
@@ -440,6 +430,8 @@ nlohmann::json toJson(const Config& c) {
             {"torque_delay_cycles", c.plant.torque_delay_cycles},
             {"torque_noise_std", c.plant.torque_noise_std},
             {"seed", c.plant.seed}}}};
+  j["task"].update(c.task.motion->keys());
+  return j;
 }
 
 std::string applyOverride(nlohmann::json& doc, const std::string& assignment) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "harness/tasks/registry.h"
 #include "problems/ocp.h"
 
 namespace mpc {
@@ -32,13 +33,15 @@ const char* const kScenarioNames[] = {"circle", "disturbance"};
 enum class Schedule { Authors, PerNode };
 const char* toString(Schedule schedule);
 
-// The paper's task: p(t) = center + (0, r sin(w s), r (1 - cos(w s))), s = t - start_s.
+// The task (`task.type`, harness/tasks/) and when it starts: before start_s
+// the nodes reach for its start point motion->position(0), from then on they
+// follow it (harness/scenario.h). The paper's task is the circle
+// p(t) = center + (0, r sin(w s), r (1 - cos(w s))), s = t - start_s.
 // The scored window's defaults are derived: from start_s (or 0 when the run
 // ends before it) to duration_s.
 struct TaskConfig {
-  Eigen::Vector3d center_m{0.6, 0.0, 0.155};
-  double radius_m = 0.15;
-  double omega_rad_s = 2.0;
+  std::string type = kDefaultTaskType;
+  std::shared_ptr<const Task> motion;  // the type's geometry and time law
   double start_s = 2.0;
   double score_from_s = 2.0;
   double score_to_s = 17.0;
@@ -52,7 +55,7 @@ struct Push {
 };
 
 struct DisturbanceConfig {
-  std::string body = "link7";
+  std::string body;  // the model's defaults', else the body of the tracked site
   std::vector<Push> pushes;
 };
 

@@ -1,7 +1,6 @@
 #include "harness/scenario.h"
 
 #include <algorithm>
-#include <cmath>
 
 namespace mpc {
 
@@ -10,10 +9,9 @@ namespace {
 // at 2 s whatever the rounding (as cycleAt does).
 const double kTimeTolerance_s = 1e-9;
 
-Eigen::Vector3d circleAt(const TaskConfig& task, double t) {
-  const double phase = task.omega_rad_s * (t - task.start_s);
-  return task.center_m +
-         Eigen::Vector3d(0, task.radius_m * std::sin(phase), task.radius_m * (1 - std::cos(phase)));
+// The task at cycle or node time t after its start.
+Eigen::Vector3d followed(const TaskConfig& task, double t) {
+  return task.motion->position(t - task.start_s);
 }
 }  // namespace
 
@@ -22,7 +20,7 @@ bool trackingPhase(const TaskConfig& task, double t) {
 }
 
 Eigen::Vector3d targetAt(const TaskConfig& task, double t) {
-  return trackingPhase(task, t) ? circleAt(task, t) : task.center_m;
+  return trackingPhase(task, t) ? followed(task, t) : task.motion->position(0);
 }
 
 void setNodeTargets(Ocp& ocp, const TaskConfig& task, double t) {
@@ -40,7 +38,8 @@ void setNodeTargets(Ocp& ocp, const TaskConfig& task, double t) {
       continue;
     }
     const bool tracking = trackingPhase(task, t);
-    ocp.setTarget(k, tracking ? circleAt(task, t + std::min(k, N - 1) * ocp.dt()) : task.center_m);
+    ocp.setTarget(k, tracking ? followed(task, t + std::min(k, N - 1) * ocp.dt())
+                              : task.motion->position(0));
     ocp.setTrackingWeight(k, weight(k, tracking));
   }
 }

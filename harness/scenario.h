@@ -1,6 +1,6 @@
-// The scenarios as functions of time: the circle the end-effector tracks, the
-// authors' weight schedule around its start, and the pushes on the
-// disturbance body.
+// The scenarios as functions of time: the task the end-effector follows
+// (harness/tasks/), the authors' weight schedule around its start, and the
+// pushes on the disturbance body.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,19 +9,19 @@
 
 namespace mpc {
 
-// The task's phase at cycle time t: reaching the circle's start point
-// (center_m) before task.start_s, tracking the circle from then on.
+// The task's phase at cycle time t: reaching the task's start point
+// (motion->position(0)) before task.start_s, following the task from then on.
 bool trackingPhase(const TaskConfig& task, double t);
 
-// The target the end effector is scored against at t: center_m before the
-// start, then the circle.
+// The target the end effector is scored against at t: the start point before
+// the start, then the task at t - start_s.
 Eigen::Vector3d targetAt(const TaskConfig& task, double t);
 
 // Every node's target and tracking weight at cycle time t, by task.schedule.
 // Authors: the phase is the cycle's (t), not the nodes':
-//   reaching: every node targets center_m, running nodes with weight
+//   reaching: every node targets the start point, running nodes with weight
 //     ee_reaching, the terminal node ee_reaching_terminal;
-//   tracking: running node k targets the circle at t + k dt with weight
+//   tracking: running node k targets the task at t + k dt with weight
 //     ee_tracking, the terminal node running node N-1's target with weight
 //     ee_tracking_terminal.
 // PerNode: node k (terminal: k = N) takes targetAt(t + k dt) and the weight of

@@ -92,6 +92,8 @@ TEST_F(Cli, ListNamesEverySolverScenarioProviderAndModel) {
   EXPECT_NE(r.out.find(solvers + "\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("scenarios: circle disturbance\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("providers: analytic mujoco-fd\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("tasks: circle figure_eight waypoints trajectory\n"), std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("models: iiwa14 iiwa14_authors panda ur5e\n"), std::string::npos) << r.out;
 }
 
@@ -201,7 +203,13 @@ TEST_F(Cli, BadInputExitsTwoNamingFileAndKeyAndWritesNothing) {
       {"unknown_plant_key", R"({"plant": {"payload": 1}})", "plant.payload: unknown key"},
       {"plant_timestep", R"({"plant": {"model": "timestep2.xml"}})",
        "plant.model: " + (dir_ / "timestep2.xml").string() + " has timestep 0.002 s"},
+      {"unknown_task", R"({"task": {"type": "spiral"}})", "task.type: unknown task type 'spiral'"},
+      {"other_types_key", R"({"task": {"type": "figure_eight", "omega_rad_s": 1}})",
+       "task.omega_rad_s: unknown key"},
+      {"malformed_trajectory", R"({"task": {"type": "trajectory", "file": "bad.csv"}})",
+       "task.file: " + (dir_ / "bad.csv").string() + ": line 3, column y: not a finite number"},
   };
+  write("bad.csv", "t,x,y,z\n0,0.5,0,0.4\n1,0.5,a,0.4\n");
   write("timestep0.xml", modelWith("timestep=\"0.001\"", "timestep=\"0\""));
   write("timestep2.xml", modelWith("timestep=\"0.001\"", "timestep=\"0.002\""));
   for (const Case& c : cases) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "harness/scenario.h"
+#include "harness/tasks/circle.h"
 #include "support.h"
 
 namespace mpc {
@@ -11,13 +12,22 @@ namespace {
 // The circle of the default task at time t (from its 2 s start).
 Eigen::Vector3d circle(double t) { return test::circleTarget(t); }
 
+const Eigen::Vector3d kStart(0.6, 0, 0.155);
+
+// The paper's task: the circle from kStart at 2 rad/s from 2 s on.
+TaskConfig paperTask() {
+  TaskConfig task;
+  task.motion = std::make_shared<CircleTask>(kStart, 0.15, 2.0, Eigen::Vector3d::UnitX());
+  return task;
+}
+
 TEST(Scenario, TargetIsTheStartPointBeforeTheStartThenOnTheCircle) {
-  const TaskConfig task;
+  const TaskConfig task = paperTask();
   EXPECT_FALSE(trackingPhase(task, 1.999));
-  EXPECT_EQ(targetAt(task, 1.999), task.center_m);
+  EXPECT_EQ(targetAt(task, 1.999), kStart);
   EXPECT_TRUE(trackingPhase(task, 2000 * 0.001));
-  const Eigen::Vector3d quarter = targetAt(task, task.start_s + M_PI / 2 / task.omega_rad_s);
-  EXPECT_LT((quarter - (task.center_m + Eigen::Vector3d(0, 0.15, 0.15))).norm(), 1e-12);
+  const Eigen::Vector3d quarter = targetAt(task, task.start_s + M_PI / 2 / 2.0);
+  EXPECT_LT((quarter - (kStart + Eigen::Vector3d(0, 0.15, 0.15))).norm(), 1e-12);
 }
 
 // The OCP with weights that tell every phase and node kind apart.
@@ -32,20 +42,20 @@ Ocp distinctWeightsOcp() {
 
 TEST(Scenario, LastCycleBeforeTheStartReachesTheStartPointWithReachingWeights) {
   Ocp ocp = distinctWeightsOcp();
-  const TaskConfig task;
+  const TaskConfig task = paperTask();
   // Nodes 1..5 of this cycle lie after the start: the phase is the cycle's.
   setNodeTargets(ocp, task, 1.999);
   for (int k = 0; k < 5; ++k) {
-    EXPECT_EQ(ocp.target(k), task.center_m) << "node " << k;
+    EXPECT_EQ(ocp.target(k), kStart) << "node " << k;
     EXPECT_EQ(ocp.trackingWeight(k), 1.0) << "node " << k;
   }
-  EXPECT_EQ(ocp.target(5), task.center_m);
+  EXPECT_EQ(ocp.target(5), kStart);
   EXPECT_EQ(ocp.trackingWeight(5), 0.4);
 }
 
 TEST(Scenario, FirstCycleAfterTheStartTracksTheCircleNodeByNode) {
   Ocp ocp = distinctWeightsOcp();
-  const TaskConfig task;
+  const TaskConfig task = paperTask();
   const double t = 2000 * 0.001;  // the closed loop's cycle 2000
   setNodeTargets(ocp, task, t);
   for (int k = 0; k < 5; ++k) {
@@ -60,12 +70,12 @@ TEST(Scenario, FirstCycleAfterTheStartTracksTheCircleNodeByNode) {
 
 TEST(Scenario, PerNodeScheduleGivesEachNodeThePhaseOfItsOwnTime) {
   Ocp ocp = distinctWeightsOcp();
-  TaskConfig task;
+  TaskConfig task = paperTask();
   task.schedule = Schedule::PerNode;
   // Nodes 0..2 lie before the start (1.9, 1.94, 1.98 s), nodes 3..5 after it.
   setNodeTargets(ocp, task, 1.9);
   for (int k = 0; k < 3; ++k) {
-    EXPECT_EQ(ocp.target(k), task.center_m) << "node " << k;
+    EXPECT_EQ(ocp.target(k), kStart) << "node " << k;
     EXPECT_EQ(ocp.trackingWeight(k), 1.0) << "node " << k;
   }
   for (int k = 3; k <= 5; ++k)
@@ -78,7 +88,7 @@ TEST(Scenario, RunningTrackingWeightFollowsTheCyclesPhase) {
   CostWeights w;
   w.ee_tracking = 30;
   w.ee_reaching = 1;
-  const TaskConfig task;
+  const TaskConfig task = paperTask();
   EXPECT_EQ(runningTrackingWeight(w, task, 1.999), 1.0);
   EXPECT_EQ(runningTrackingWeight(w, task, 2.0), 30.0);
 }

@@ -1,0 +1,55 @@
+#include "harness/config_keys.h"
+
+#include <filesystem>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace mpc::keys {
+
+std::string resolvePath(const std::string& path, const std::string& base_dir) {
+  namespace fs = std::filesystem;
+  fs::path p(path);
+  if (p.is_relative()) p = fs::path(base_dir.empty() ? "." : base_dir) / p;
+  return fs::absolute(p).lexically_normal().string();
+}
+
+std::string show(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void fail(const std::string& key_path, const std::string& what) {
+  throw std::invalid_argument(key_path + ": " + what);
+}
+
+double positive(Params& p, const std::string& key, double fallback, double max) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double x = p.number(key, fallback, -inf, inf);
+  if (!(x > 0 && x <= max))
+    fail(p.keyPath(key), "must be in (0, " + show(max) + "] (got " + show(x) + ")");
+  return x;
+}
+
+void require(Params& p, const std::string& key) {
+  if (!p.has(key)) fail(p.keyPath(key), "required (it has no default)");
+}
+
+Vec vector(Params& p, const std::string& key, const Vec& fallback, int size) {
+  const nlohmann::json& j = p.raw(key);
+  if (j.is_null()) return fallback;
+  if (!j.is_array() || static_cast<int>(j.size()) != size)
+    fail(p.keyPath(key),
+         "must be an array of " + std::to_string(size) + " numbers (got " + j.dump() + ")");
+  Vec v(size);
+  for (int i = 0; i < size; ++i) {
+    if (!j[i].is_number())
+      fail(p.keyPath(key) + "[" + std::to_string(i) + "]",
+           "must be a number (got " + j[i].dump() + ")");
+    v[i] = j[i].get<double>();
+  }
+  return v;
+}
+
+}  // namespace mpc::keys

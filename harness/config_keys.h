@@ -1,0 +1,29 @@
+// Typed reads of config keys beyond Params's scalars, shared by the config
+// loader (harness/config.cpp) and the task types (harness/tasks/): errors
+// name the key path, as every config error does.
+#pragma once
+
+#include <string>
+
+#include "problems/dynamics.h"
+#include "solvers/params.h"
+
+namespace mpc::keys {
+
+// An absolute path: a relative one resolves against base_dir (a config
+// file's directory; "" the working directory).
+std::string resolvePath(const std::string& path, const std::string& base_dir);
+// A number as the messages print it.
+std::string show(double v);
+// Throws std::invalid_argument "KEY.PATH: what".
+[[noreturn]] void fail(const std::string& key_path, const std::string& what);
+// A number in (0, max]: Params::number takes closed ranges; dt, durations and
+// deadlines must be > 0.
+double positive(Params& p, const std::string& key, double fallback, double max);
+// Throws unless the key is there: a key with no default of its own, which the
+// model's defaults file (configs/README.md, "Model defaults") did not give.
+void require(Params& p, const std::string& key);
+// An array of `size` numbers, or fallback when the key is absent.
+Vec vector(Params& p, const std::string& key, const Vec& fallback, int size);
+
+}  // namespace mpc::keys

@@ -1,0 +1,23 @@
+// Name -> parser for every task type (`task.type`), so that the config loader
+// never includes a concrete task.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "harness/tasks/task.h"
+#include "solvers/params.h"
+
+namespace mpc {
+
+// The type of a task object without `task.type` (nor one in the model's defaults).
+inline const char* const kDefaultTaskType = "circle";
+
+std::vector<std::string> taskTypeNames();
+// Reads the type's own keys from the task object (relative file names resolve
+// against base_dir); throws std::invalid_argument naming the key, or listing
+// the valid types. The caller's keys.finish() rejects keys of other types.
+std::unique_ptr<Task> makeTask(const std::string& type, Params& keys, const std::string& base_dir);
+
+}  // namespace mpc
