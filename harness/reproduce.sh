@@ -57,6 +57,7 @@ plot ee_position.py agd="$runs/circle-agd.csv" ddp="$runs/circle-ddp.csv" \
   ipopt="$runs/circle-ipopt.csv" --out "$figs/ee_position"
 plot convergence.py "$runs/solve-n5.json" "$runs/solve-n20.json" --out "$figs/convergence"
 plot solver_bars.py "$runs"/circle-*.json --scenario circle --out "$figs/solver_bars"
+plot robots_tasks.py "$runs"/robots-*.json --out "$figs/robots_tasks"
 
 # Videos (`mpcbench render`, both at once on two cores): the disturbance
 # scenario AGD | DDP and the circle; then a strip of the side-by-side frames

@@ -6,7 +6,9 @@
 # {mpcbench} and {out} in the line become MPCBENCH and RUNSDIR. The job's
 # result is its --out file; its stamp (OUT minus .json, plus .stamp) holds the
 # command and the sha256 of the binary, of the files the command names (its
-# configs) and of the models in problems/models/ (the configs' default model).
+# configs), of the models in problems/models/ (the configs' default model, and
+# the models' defaults files) and of the trajectory files in configs/trajectories/
+# (a --set names them inside a word).
 # The job is skipped when the stamp is unchanged and its result (and, for
 # `run`, the CSV) exists; otherwise it runs with its output in NAME.log, and
 # the stamp is written (atomically) only when it succeeds. A killed job
@@ -30,7 +32,7 @@ done
 [[ $out == *.json ]] || { echo "reproduce: job has no --out FILE.json: $cmd" >&2; exit 2; }
 name=$(basename "$out" .json) stamp=${out%.json}.stamp log=${out%.json}.log
 
-expected=$(printf '%s\n' "$cmd"; sha256sum "${inputs[@]}" problems/models/*)
+expected=$(printf '%s\n' "$cmd"; sha256sum "${inputs[@]}" problems/models/* configs/trajectories/*)
 results=("$out")
 [[ ${words[1]} == run ]] && results+=("${out%.json}.csv")
 if [[ -f $stamp && $(< "$stamp") == "$expected" ]] && ls "${results[@]}" > /dev/null 2>&1; then

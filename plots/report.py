@@ -18,6 +18,7 @@ import glob
 import os
 
 import fidelity
+import robots_tasks
 import robustness
 from common import fail, read_csv, read_json, solver_order, study_solvers
 
@@ -522,6 +523,7 @@ def write_report(outdir):
                       push_table(runs)]
     parts += fidelity.section(all_runs)
     parts += robustness.section(os.path.join(outdir, "robustness"))
+    parts += robots_tasks.section(all_runs.values(), os.path.join(outdir, "figures"))
     parts.append("## Convergence study (`mpcbench solve`, open loop from u = g(q0))")
     for horizon, study in sorted(study_by_horizon(studies).items()):
         j_star, rows = convergence_rows(study)

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Tests of plots/report.py's verdicts on synthetic metrics: the quality column and the
-AGD / DDP cost per iteration."""
+AGD / DDP cost per iteration; and of the sections other scripts give it."""
 import os
 import sys
 import unittest
@@ -8,6 +8,7 @@ import unittest
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plots"))
 import fidelity  # noqa: E402
 import report  # noqa: E402
+import robots_tasks  # noqa: E402
 import robustness  # noqa: E402
 import solver_bars  # noqa: E402
 
@@ -175,6 +176,35 @@ class Robustness(unittest.TestCase):
 
     def test_no_section_without_studies(self):
         self.assertEqual(robustness.section("/nonexistent/robustness"), [])
+
+
+
+class RobotsAndTasks(unittest.TestCase):
+    @staticmethod
+    def labelled(model, task, solver, rms, mode="iterations", iterations=8, status="ok"):
+        m = run(solver, rms, status=status, mode=mode)
+        m["budget"]["iterations"] = iterations
+        m["config"] = {"label": "robots-tasks", "model": f"/x/problems/models/{model}.xml",
+                       "duration_s": 6.0, "task": {"type": task}}
+        m["running_cost"] = {"mean": rms / 100}
+        m["scored_window_s"] = [2.0, 6.0]
+        if task == "trajectory":
+            m["config"]["task"]["file"] = "/x/configs/trajectories/arm.csv"
+        return m
+
+    def test_models_and_tasks_come_from_the_files_and_others_are_left_out(self):
+        runs = [self.labelled("arm", "circle", "agd", 50.0),
+                self.labelled("arm", "circle", "ddp", 40.0, iterations=2),
+                self.labelled("arm", "circle", "agd", 45.0, mode="equal_compute", iterations=61),
+                self.labelled("bot", "trajectory", "ddp", 30.0, iterations=2, status="diverged"),
+                run("agd", 10.0)]
+        cells = robots_tasks.collect(runs)
+        self.assertEqual(sorted(cells), [("arm", "circle"), ("bot", "trajectory (arm.csv)")])
+        text = robots_tasks.table(cells)
+        self.assertIn("| rms mm, agd 8 | rms mm, ddp 2 |", text)
+        self.assertIn("| arm | circle | 50 | 40 | 0.5 | 0.4 | 61 | — | 45 | — |", text)
+        self.assertIn("| bot | trajectory (arm.csv) | — | 30 (diverged) |", text)
+        self.assertEqual(robots_tasks.section([run("agd", 10.0)], "/nonexistent"), [])
 
 
 if __name__ == "__main__":
