@@ -16,6 +16,11 @@ struct Case {
   int iterations;
 };
 
+// Names the case in ctest's listing (instead of its bytes).
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.model << " " << c.solver << " " << c.iterations;
+}
+
 class DefaultTask : public ::testing::TestWithParam<Case> {};
 
 RunResult run(const std::string& model, const std::vector<std::string>& overrides) {
