@@ -21,6 +21,7 @@ import os
 import constraints
 import fidelity
 import frontier
+import robots_tasks
 import robustness
 from common import fail, read_csv, read_json, solver_order, study_solvers
 
@@ -527,6 +528,7 @@ def write_report(outdir):
     parts += fidelity.section(all_runs)
     parts += robustness.section(os.path.join(outdir, "robustness"))
     parts += frontier.section(os.path.join(outdir, "frontier"))
+    parts += robots_tasks.section(all_runs.values(), os.path.join(outdir, "figures"))
     parts.append("## Convergence study (`mpcbench solve`, open loop from u = g(q0))")
     for horizon, study in sorted(study_by_horizon(studies).items()):
         j_star, rows = convergence_rows(study)
