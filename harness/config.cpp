@@ -203,6 +203,7 @@ void parseOcp(Params& p, Config& c) {
   if (w.has("state_reg_terminal"))
     cw.state_reg_terminal = w.number("state_reg_terminal", 0, 0, kInf);
   cw.torque_reg = w.number("torque_reg", cw.torque_reg, 0, kInf);
+  cw.ee_orientation = w.number("ee_orientation", cw.ee_orientation, 0, kInf);
   const int nv = c.arm->nv();
   if (nv != 7 && !w.has("state_w"))
     fail(w.keyPath("state_w"), "has no default for a model with nv != 7");
@@ -215,6 +216,15 @@ void parseOcp(Params& p, Config& c) {
     if (!(cw.torque_w[i] >= 0))
       fail(w.keyPath("torque_w") + "[" + std::to_string(i) + "]", "must be >= 0");
   w.finish();
+  // [w, x, y, z], of unit norm within 1e-6 (then normalised to it).
+  const Vec q = vector(o, "ee_orientation_ref", Vec(), 4);
+  if (q.size() == 4) {
+    if (!(std::abs(q.norm() - 1) <= 1e-6))
+      fail(o.keyPath("ee_orientation_ref"),
+           "must be a unit quaternion [w, x, y, z] (norm within 1e-6 of 1, got " +
+               show(q.norm()) + ")");
+    s.ee_orientation_ref = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+  }
   o.finish();
   resolveDerivedWeights(s);
 }
@@ -379,7 +389,8 @@ Config parseConfig(const nlohmann::json& doc, const std::string& base_dir) {
   }
 }
 
-nlohmann::json toJson(const Config& c) {
+// The resolved config but for ocp.ee_orientation_ref, which toJson adds when set.
+static nlohmann::json keysWithValues(const Config& c) {
   const CostWeights& w = c.ocp.weights;
   nlohmann::json pushes = nlohmann::json::array();
   for (const Push& p : c.disturbance.pushes)
@@ -404,7 +415,8 @@ nlohmann::json toJson(const Config& c) {
               {"state_reg_terminal", w.state_reg_terminal.value()},
               {"torque_reg", w.torque_reg},
               {"state_w", toJson(w.state_w)},
-              {"torque_w", toJson(w.torque_w)}}}}},
+              {"torque_w", toJson(w.torque_w)},
+              {"ee_orientation", w.ee_orientation}}}}},
           {"initial_q", toJson(c.initial_q)},
           {"task",
            {{"center_m", toJson(c.task.center_m)},
@@ -440,6 +452,15 @@ nlohmann::json toJson(const Config& c) {
             {"torque_delay_cycles", c.plant.torque_delay_cycles},
             {"torque_noise_std", c.plant.torque_noise_std},
             {"seed", c.plant.seed}}}};
+}
+
+nlohmann::json toJson(const Config& c) {
+  nlohmann::json json = keysWithValues(c);
+  // Only when set: unset it is the site's orientation at x_ref, and a config
+  // may not spell a default as null.
+  if (const auto& q = c.ocp.ee_orientation_ref)
+    json["ocp"]["ee_orientation_ref"] = {q->w(), q->x(), q->y(), q->z()};
+  return json;
 }
 
 std::string applyOverride(nlohmann::json& doc, const std::string& assignment) {

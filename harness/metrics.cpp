@@ -141,14 +141,15 @@ nlohmann::json cycleMetrics(const Config& config, const std::vector<CycleRecord>
   const size_t from = std::min(cycleAt(config.task.score_from_s, dt), cycles.size());
   const size_t to = std::min(cycleAt(score_to_s, dt), cycles.size());
 
-  std::vector<double> error, total, ee, state, torque;
+  std::vector<double> error, total, ee, state, torque, orientation;
   for (size_t i = from; i < to; ++i) {
     const CycleRecord& c = cycles[i];
     error.push_back(c.tracking_error_mm);
     total.push_back(c.cost.total());
-    ee.push_back(c.cost.ee_tracking);
-    state.push_back(c.cost.state_reg);
-    torque.push_back(c.cost.torque_reg);
+    ee.push_back(c.cost[kEeTracking]);
+    state.push_back(c.cost[kStateReg]);
+    torque.push_back(c.cost[kTorqueReg]);
+    orientation.push_back(c.cost[kEeOrientation]);
   }
   std::vector<double> solve_us, iterations;
   size_t misses = 0, saturated = 0;
@@ -192,6 +193,9 @@ nlohmann::json cycleMetrics(const Config& config, const std::vector<CycleRecord>
       {"deadline_misses", misses},
       {"torque_saturation_fraction",
        finiteOrNull(cycles.empty() ? kNaN : static_cast<double>(saturated) / cycles.size())}};
+  // Reported only when the term is on, so that the default columns stay the same.
+  if (config.ocp.weights.ee_orientation > 0)
+    m["running_cost"]["ee_orientation"] = finiteOrNull(mean(orientation));
   if (!config.disturbance.pushes.empty()) m["pushes"] = pushMetrics(config, cycles, reference, dt);
   return m;
 }

@@ -92,8 +92,8 @@ std::string timeSeriesCsv(const std::vector<CycleRecord>& cycles,
                   "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%d,%.9g,%.9g,"
                   "%.9g,%d,%d",
                   c.t_s, c.target_m.x(), c.target_m.y(), c.target_m.z(), c.ee_m.x(), c.ee_m.y(),
-                  c.ee_m.z(), c.tracking_error_mm, c.cost.total(), c.cost.ee_tracking,
-                  c.cost.state_reg, c.cost.torque_reg, c.solve_time_us, c.iterations, c.force_n.x(),
+                  c.ee_m.z(), c.tracking_error_mm, c.cost.total(), c.cost[kEeTracking],
+                  c.cost[kStateReg], c.cost[kTorqueReg], c.solve_time_us, c.iterations, c.force_n.x(),
                   c.force_n.y(), c.force_n.z(), c.deadline_miss, c.saturated);
     csv += row;
     for (int j = 0; j < nv; ++j) {

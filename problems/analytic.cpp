@@ -176,12 +176,15 @@ struct AnalyticData : DynamicsData {
   // The (x, u, dt) that calc()'s results here belong to, when holds_values:
   // calcDiff() leaves a and F with qdd's part added, and kinematics() a
   // different q, so both clear it.
-  bool holds_values = false;
+  // held_rotation: whether ee_rot was computed with them (the flag may have
+  // been set since).
+  bool holds_values = false, held_rotation = false;
   Vec held_x, held_u;
   double held_dt = 0;
 
   bool holds(const VecRef& x, const VecRef& u, double dt) const {
-    return holds_values && held_dt == dt && held_x == x && held_u == u;
+    return holds_values && (held_rotation || !with_site_rotation) && held_dt == dt &&
+           held_x == x && held_u == u;
   }
 };
 
@@ -241,6 +244,7 @@ AnalyticDynamics::AnalyticDynamics(std::shared_ptr<const ArmModel> model)
   }
   site_body_ = m->site_bodyid[model_->eeSite()];
   site_pos_ = Eigen::Map<const Vector3d>(m->site_pos + 3 * model_->eeSite());
+  site_rot_ = quatToMatrix(m->site_quat + 4 * model_->eeSite());
   gravity_ = m->opt.disableflags & mjDSBL_GRAVITY
                  ? Vector3d::Zero()
                  : Vector3d(Eigen::Map<const Vector3d>(m->opt.gravity));
@@ -285,6 +289,17 @@ void AnalyticDynamics::site(AnalyticData& d, bool with_jacobian) const {
     const Vec6& S = d.dof[k].S;
     d.ee_jac.col(k) = S.tail<3>() + cross(S.head<3>(), d.ee_pos);
   }
+}
+
+// Apart from site(): inside it, this code changed how GCC compiled site()'s
+// cross products (FMA contraction), and ee_jac in its last bit.
+void AnalyticDynamics::siteRotation(AnalyticData& d, bool with_jacobian) const {
+  if (!d.with_site_rotation) return;
+  d.ee_rot = d.rot[site_body_] * site_rot_;
+  if (!with_jacobian) return;
+  // The angular velocity is S's angular half (zero for a slide).
+  for (int k = bodies_[site_body_].dof; k >= 0; k = dofs_[k].parent)
+    d.ee_ang_jac.col(k) = d.dof[k].S.head<3>();
 }
 
 void AnalyticDynamics::dynamics(AnalyticData& d, const VecRef& v, const VecRef& u,
@@ -565,12 +580,14 @@ void AnalyticDynamics::values(AnalyticData& d, const VecRef& x, const VecRef& u,
   const int n = nv();
   forwardKinematics(d, x.head(n));
   site(d, false);
+  siteRotation(d, false);
   dynamics(d, x.tail(n), u, false);
   integrate(d, x, dt);
   d.held_x = x;
   d.held_u = u;
   d.held_dt = dt;
   d.holds_values = true;
+  d.held_rotation = d.with_site_rotation;
 }
 
 void AnalyticDynamics::calc(DynamicsData& data, const VecRef& x, const VecRef& u, double dt) const {
@@ -589,6 +606,7 @@ void AnalyticDynamics::vjp(DynamicsData& data, const VecRef& x, const VecRef& u,
   auto& d = static_cast<AnalyticData&>(data);
   if (!d.holds(x, u, dt)) values(d, x, u, dt);
   site(d, true);
+  siteRotation(d, true);
   reverse(d, dt, lambda, rho, out_x, out_u);
 }
 
@@ -599,6 +617,7 @@ void AnalyticDynamics::calcDiff(DynamicsData& data, const VecRef& x, const VecRe
   d.holds_values = false;
   forwardKinematics(d, x.head(n));
   site(d, true);
+  siteRotation(d, true);
   dynamics(d, x.tail(n), u, true);
   derivatives(d, dt);
   integrate(d, x, dt);
@@ -609,6 +628,7 @@ void AnalyticDynamics::kinematics(DynamicsData& data, const VecRef& q, bool with
   d.holds_values = false;
   forwardKinematics(d, q);
   site(d, with_jacobian);
+  siteRotation(d, with_jacobian);
 }
 
 }  // namespace mpc

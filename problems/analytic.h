@@ -67,6 +67,7 @@ class AnalyticDynamics : public DynamicsProvider {
 
   void forwardKinematics(AnalyticData& d, const VecRef& q) const;
   void site(AnalyticData& d, bool with_jacobian) const;
+  void siteRotation(AnalyticData& d, bool with_jacobian) const;
   // M and its factor, b, g and a = M^-1 (u - b - D v) at the kinematics
   // already computed; with_momenta also fills what the derivatives need.
   void dynamics(AnalyticData& d, const VecRef& v, const VecRef& u, bool with_momenta) const;
@@ -88,6 +89,7 @@ class AnalyticDynamics : public DynamicsProvider {
   std::vector<Dof> dofs_;
   int site_body_;
   Eigen::Vector3d site_pos_;
+  Eigen::Matrix3d site_rot_;  // in its body's frame
   Eigen::Vector3d gravity_;  // zero when the model disables gravity
 };
 

@@ -13,6 +13,8 @@ DynamicsData::DynamicsData(int nv)
       fu(Mat::Zero(2 * nv, nv)),
       ee_pos(Eigen::Vector3d::Zero()),
       ee_jac(Matrix3X::Zero(3, nv)),
+      ee_rot(Eigen::Matrix3d::Identity()),
+      ee_ang_jac(Matrix3X::Zero(3, nv)),
       gravity(Vec::Zero(nv)),
       gravity_dq(Mat::Zero(nv, nv)) {}
 

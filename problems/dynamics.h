@@ -31,6 +31,11 @@ struct DynamicsData {
   Mat fu;                 // df/du, nx x nu
   Eigen::Vector3d ee_pos; // end-effector site position at q (world frame)
   Matrix3X ee_jac;        // d ee_pos / dq, 3 x nv
+  // The site's rotation is computed only for nodes whose cost reads it (the
+  // OCP sets this flag), so that the default cost does not pay for it.
+  bool with_site_rotation = false;
+  Eigen::Matrix3d ee_rot;  // site rotation at q (world from site), with ee_pos
+  Matrix3X ee_ang_jac;     // its world-frame angular velocity Jacobian, 3 x nv, with ee_jac
   Vec gravity;            // g(q): the torque that holds the arm still
   Mat gravity_dq;         // dg/dq, nv x nv
 };
@@ -41,7 +46,8 @@ class DynamicsProvider {
   virtual std::string name() const = 0;
   virtual std::unique_ptr<DynamicsData> createData() const = 0;
 
-  // x_next, ee_pos and gravity.
+  // x_next, ee_pos and gravity. Here and below, ee_rot comes with ee_pos and
+  // ee_ang_jac with ee_jac when data.with_site_rotation.
   virtual void calc(DynamicsData& data, const VecRef& x, const VecRef& u, double dt) const = 0;
   // Everything calc() writes, plus fx, fu, ee_jac and gravity_dq.
   virtual void calcDiff(DynamicsData& data, const VecRef& x, const VecRef& u,

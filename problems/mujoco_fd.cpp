@@ -10,11 +10,23 @@ constexpr double kEps = 1e-6;
 struct MujocoFdDynamics::Data : DynamicsData {
   Data(const mjModel* m, int nv)
       : DynamicsData(nv), mj(mj_makeData(m)), x(2 * nv), u(nv), x_plus(2 * nv),
-        x_minus(2 * nv), g_plus(nv), g_minus(nv), jac_row_major(3, nv) {}
+        x_minus(2 * nv), g_plus(nv), g_minus(nv), jac_row_major(3, nv),
+        ang_jac_row_major(3, nv) {}
   MjDataPtr mj;
   Vec x, u, x_plus, x_minus, g_plus, g_minus;  // perturbation scratch
-  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jac_row_major;  // mj_jacSite's layout
+  // mj_jacSite's layout: jacp, jacr
+  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jac_row_major, ang_jac_row_major;
 };
+
+namespace {
+// The site's position, and its rotation when the data asks for it, from mj's kinematics.
+void readSite(DynamicsData& d, const mjData* mj, int site) {
+  d.ee_pos = Eigen::Map<const Eigen::Vector3d>(mj->site_xpos + 3 * site);
+  if (d.with_site_rotation)
+    d.ee_rot =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mj->site_xmat + 9 * site);
+}
+}  // namespace
 
 MujocoFdDynamics::MujocoFdDynamics(std::shared_ptr<const ArmModel> model, bool centered)
     : DynamicsProvider(std::move(model)),
@@ -55,7 +67,7 @@ void MujocoFdDynamics::calc(DynamicsData& data, const VecRef& x, const VecRef& u
                             double dt) const {
   auto& d = static_cast<Data&>(data);
   step(d, x, u, dt, d.x_next);
-  d.ee_pos = Eigen::Map<const Eigen::Vector3d>(d.mj->site_xpos + 3 * model_->eeSite());
+  readSite(d, d.mj.get(), model_->eeSite());
   gravity(d, x.head(nv()), d.gravity);
 }
 
@@ -106,11 +118,13 @@ void MujocoFdDynamics::kinematics(DynamicsData& data, const VecRef& q, bool with
   mjData* mj = d.mj.get();
   Eigen::Map<Vec>(mj->qpos, n) = q;
   mj_kinematics(m, mj);
-  d.ee_pos = Eigen::Map<const Eigen::Vector3d>(mj->site_xpos + 3 * model_->eeSite());
+  readSite(d, mj, model_->eeSite());
   if (!with_jacobian) return;
   mj_comPos(m, mj);
-  mj_jacSite(m, mj, d.jac_row_major.data(), nullptr, model_->eeSite());
+  mj_jacSite(m, mj, d.jac_row_major.data(),
+             d.with_site_rotation ? d.ang_jac_row_major.data() : nullptr, model_->eeSite());
   d.ee_jac = d.jac_row_major;
+  if (d.with_site_rotation) d.ee_ang_jac = d.ang_jac_row_major;
 }
 
 }  // namespace mpc

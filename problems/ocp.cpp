@@ -3,6 +3,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "problems/costs/ee_orientation.h"
+#include "problems/costs/ee_position.h"
+
 namespace mpc {
 
 void resolveDerivedWeights(OcpSettings& settings) {
@@ -24,16 +27,9 @@ Vec paperStateWeights() {
   return s;
 }
 
-NodeData::NodeData(std::unique_ptr<DynamicsData> dynamics, int nx, int nu)
-    : dyn(std::move(dynamics)),
-      lx(Vec::Zero(nx)),
-      lu(Vec::Zero(nu)),
-      lxx(Mat::Zero(nx, nx)),
-      luu(Mat::Zero(nu, nu)),
-      lux(Mat::Zero(nu, nx)),
-      weighted_gravity_dq(Mat::Zero(nu, nu)),
-      state_residual(Vec::Zero(nx)),
-      torque_residual(Vec::Zero(nu)) {}
+NodeData::NodeData(std::unique_ptr<DynamicsData> dynamics, std::vector<CostData> terms, int nx,
+                   int nu)
+    : CostDerivatives(nx, nu), dyn(std::move(dynamics)), costs(std::move(terms)) {}
 
 namespace {
 // Takes the message as a C string: building a std::string per call would
@@ -41,43 +37,72 @@ namespace {
 void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(what);
 }
-}  // namespace
 
-Ocp::Ocp(std::shared_ptr<const DynamicsProvider> dynamics, OcpSettings settings)
-    : dynamics_(std::move(dynamics)),
-      settings_(std::move(settings)),
-      nv_(dynamics_->nv()),
-      scratch_(dynamics_->createData(), 2 * nv_, nv_),
-      lambda_(2 * nv_),
-      lambda_next_(2 * nv_) {
-  const int n = nv_;
-  require(settings_.horizon >= 1, "ocp.horizon must be >= 1");
-  resolveDerivedWeights(settings_);
-  CostWeights& w = settings_.weights;
+// The settings with every default filled in, checked against the model.
+OcpSettings resolved(OcpSettings s, int n) {
+  require(s.horizon >= 1, "ocp.horizon must be >= 1");
+  resolveDerivedWeights(s);
+  CostWeights& w = s.weights;
   if (w.state_w.size() == 0) {
     require(n == 7, "ocp.weights.state_w has no default for a model with nv != 7");
     w.state_w = paperStateWeights();
   }
   if (w.torque_w.size() == 0) w.torque_w = Vec::Ones(n);
-  if (settings_.x_ref.size() == 0) {
+  if (s.x_ref.size() == 0) {
     require(n == 7, "ocp.x_ref has no default for a model with nv != 7");
-    settings_.x_ref = Vec::Zero(14);
-    settings_.x_ref.head(7) = paperInitialConfiguration();
+    s.x_ref = Vec::Zero(14);
+    s.x_ref.head(7) = paperInitialConfiguration();
   }
   require(w.state_w.size() == 2 * n, "ocp.weights.state_w needs nx entries");
   require(w.torque_w.size() == n, "ocp.weights.torque_w needs nu entries");
-  require(settings_.x_ref.size() == 2 * n, "ocp.x_ref needs nx entries");
-  for (double v : {w.ee_tracking, w.ee_tracking_terminal, w.ee_reaching, *w.ee_reaching_terminal,
-                   w.state_reg, *w.state_reg_terminal, w.torque_reg})
+  require(s.x_ref.size() == 2 * n, "ocp.x_ref needs nx entries");
+  // The terms check the weights they take (problems/costs/cost.h); the
+  // reaching phase's are the task's to apply.
+  for (double v : {w.ee_reaching, *w.ee_reaching_terminal})
     require(std::isfinite(v) && v >= 0, "ocp.weights: weights must be finite and >= 0");
+  if (s.ee_orientation_ref) {
+    const double norm = s.ee_orientation_ref->norm();
+    require(std::isfinite(norm) && norm > 0, "ocp.ee_orientation_ref must be a nonzero quaternion");
+    s.ee_orientation_ref->normalize();
+  }
+  return s;
+}
+}  // namespace
 
+Ocp::Ocp(std::shared_ptr<const DynamicsProvider> dynamics, OcpSettings settings)
+    : dynamics_(std::move(dynamics)),
+      settings_(resolved(std::move(settings), dynamics_->nv())),
+      nv_(dynamics_->nv()),
+      costs_(settings_.weights, settings_.x_ref, nv_),
+      scratch_(dynamics_->createData(), costs_.createData(false), 2 * nv_, nv_),
+      lambda_(2 * nv_),
+      lambda_next_(2 * nv_) {
   x0_ = settings_.x_ref;
-  const int N = settings_.horizon;
-  targets_.assign(N + 1, Eigen::Vector3d::Zero());
-  tracking_w_.assign(N + 1, w.ee_tracking);
-  tracking_w_[N] = w.ee_tracking_terminal;
+  if (!settings_.ee_orientation_ref) {
+    DynamicsData& d = *scratch_.dyn;
+    d.with_site_rotation = true;
+    dynamics_->kinematics(d, settings_.x_ref.head(nv_), false);
+    settings_.ee_orientation_ref = Eigen::Quaterniond(d.ee_rot);
+    d.with_site_rotation = false;
+  }
+  const int N = horizon();
   nodes_.reserve(N + 1);
-  for (int k = 0; k <= N; ++k) nodes_.emplace_back(dynamics_->createData(), 2 * n, n);
+  for (int k = 0; k <= N; ++k) {
+    NodeData& n =
+        nodes_.emplace_back(dynamics_->createData(), costs_.createData(k == N), nx(), nu());
+    EeOrientation::setReference(*n.costs[kEeOrientation].residual, *settings_.ee_orientation_ref);
+    updateNeeds(n);
+  }
+  EeOrientation::setReference(*scratch_.costs[kEeOrientation].residual,
+                              *settings_.ee_orientation_ref);
+}
+
+void Ocp::requireNode(int node) const {
+  require(node >= 0 && node <= horizon(), "cost term node out of range");
+}
+
+void Ocp::updateNeeds(NodeData& n) const {
+  n.dyn->with_site_rotation = costs_.needs(n.costs, kNeedsSiteRotation);
 }
 
 void Ocp::setInitialState(const VecRef& x0) {
@@ -89,46 +114,52 @@ void Ocp::setInitialState(const VecRef& x0) {
 }
 
 void Ocp::setTarget(int node, const Eigen::Vector3d& p) {
-  require(node >= 0 && node <= horizon(), "target node out of range");
-  targets_[node] = p;
+  requireNode(node);
+  EePosition::setTarget(*nodes_[node].costs[kEeTracking].residual, p);
   derivatives_current_ = false;
 }
 
-void Ocp::setTrackingWeight(int node, double weight) {
-  require(node >= 0 && node <= horizon(), "tracking weight node out of range");
-  require(std::isfinite(weight) && weight >= 0, "tracking weight must be finite and >= 0");
-  tracking_w_[node] = weight;
+const Eigen::Vector3d& Ocp::target(int node) const {
+  return EePosition::target(*nodes_[node].costs[kEeTracking].residual);
+}
+
+void Ocp::setTrackingWeight(int node, double weight) { setWeight(kEeTracking, node, weight); }
+
+void Ocp::setOrientationTarget(int node, const Eigen::Quaterniond& q) {
+  requireNode(node);
+  const double norm = q.norm();
+  require(std::isfinite(norm) && norm > 0, "orientation target must be a nonzero quaternion");
+  EeOrientation::setReference(*nodes_[node].costs[kEeOrientation].residual, q.normalized());
   derivatives_current_ = false;
 }
 
-CostTerms Ocp::terms(NodeData& n, const VecRef& x, const VecRef& u,
-                     const Eigen::Vector3d& target, double tracking_weight,
-                     bool terminal) const {
-  const CostWeights& w = settings_.weights;
-  CostTerms c;
-  if (tracking_weight > 0)
-    c.ee_tracking = 0.5 * tracking_weight * (n.dyn->ee_pos - target).squaredNorm();
-  n.state_residual = w.state_w.cwiseProduct(x - settings_.x_ref);
-  c.state_reg = 0.5 * (terminal ? *w.state_reg_terminal : w.state_reg) *
-                n.state_residual.squaredNorm();
-  if (!terminal) {
-    n.torque_residual = w.torque_w.cwiseProduct(u - n.dyn->gravity);
-    c.torque_reg = 0.5 * w.torque_reg * n.torque_residual.squaredNorm();
-  }
-  return c;
+const Eigen::Quaterniond& Ocp::orientationTarget(int node) const {
+  return EeOrientation::reference(*nodes_[node].costs[kEeOrientation].residual);
+}
+
+void Ocp::setWeight(CostTerm term, int node, double weight) {
+  requireNode(node);
+  require(std::isfinite(weight) && weight >= 0, "cost term weights must be finite and >= 0");
+  require(node < horizon() || weight == 0 || costs_[term].hasTerminal(),
+          "a term without a terminal part has weight 0 at the terminal node");
+  NodeData& n = nodes_[node];
+  n.costs[term].weight = weight;
+  updateNeeds(n);
+  derivatives_current_ = false;
 }
 
 double Ocp::step(int k, const VecRef& x, const VecRef& u, Vec& x_next) {
   NodeData& n = nodes_[k];
   dynamics_->calc(*n.dyn, x, u, dt());
   x_next = n.dyn->x_next;
-  return dt() * terms(n, x, u, targets_[k], tracking_w_[k], false).total();
+  return dt() * costs_.value(n.costs, {x, u, *n.dyn}, nullptr);
 }
 
 double Ocp::terminalCost(const VecRef& x) {
   NodeData& n = nodes_[horizon()];
   dynamics_->kinematics(*n.dyn, x.head(nv_), false);
-  return terms(n, x, x.head(0), targets_[horizon()], tracking_w_[horizon()], true).total();
+  const VecRef no_u = x.head(0);
+  return costs_.value(n.costs, {x, no_u, *n.dyn}, nullptr);
 }
 
 double Ocp::rollout(const std::vector<Vec>& us, std::vector<Vec>& xs) {
@@ -139,71 +170,43 @@ double Ocp::rollout(const std::vector<Vec>& us, std::vector<Vec>& xs) {
   return cost + terminalCost(xs[N]);
 }
 
-// Residuals as terms() leaves them, then l_x = sum_i w_i J_i^T W_i r_i.
-void Ocp::stateGradient(NodeData& n, const VecRef& x, int k, bool terminal) const {
-  const CostWeights& w = settings_.weights;
-  const double ee_w = tracking_w_[k];
-  const double x_w = terminal ? *w.state_reg_terminal : w.state_reg;
-  const double scale = terminal ? 1.0 : dt();
-  const DynamicsData& d = *n.dyn;
-  n.state_residual = w.state_w.cwiseProduct(x - settings_.x_ref);
-  n.lx = (scale * x_w) * w.state_w.cwiseProduct(n.state_residual);
-  if (ee_w > 0) n.lx.head(nv_).noalias() += (scale * ee_w) * d.ee_jac.transpose() *
-                                              (d.ee_pos - targets_[k]);
+namespace {
+void clearGradient(CostDerivatives& n) {
+  n.lx.setZero();
+  n.lu.setZero();
+  n.lg.setZero();
 }
+}  // namespace
 
-void Ocp::torqueGradient(NodeData& n, const VecRef& u) const {
-  const CostWeights& w = settings_.weights;
-  n.torque_residual = w.torque_w.cwiseProduct(u - n.dyn->gravity);
-  n.lu = (dt() * w.torque_reg) * w.torque_w.cwiseProduct(n.torque_residual);
-}
-
-void Ocp::costDerivatives(NodeData& n, const VecRef& x, const VecRef& u, int k, bool terminal,
+void Ocp::costDerivatives(NodeData& n, const VecRef& x, const VecRef& u, bool terminal,
                           bool hessians) const {
-  const CostWeights& w = settings_.weights;
-  const int nv = nv_;
-  const double ee_w = tracking_w_[k];
-  const double x_w = terminal ? *w.state_reg_terminal : w.state_reg;
+  const NodePoint p{x, u, *n.dyn};
   const double scale = terminal ? 1.0 : dt();
-  const DynamicsData& d = *n.dyn;
-
-  stateGradient(n, x, k, terminal);
+  clearGradient(n);
+  costs_.addGradient(n.costs, p, scale, n, TermSet::All);
   if (!terminal) {
-    torqueGradient(n, u);
-    // r_u = t .* (u - g(q)): d r_u / dq = -t .* dg/dq.
-    n.lx.head(nv).noalias() -= d.gravity_dq.transpose() * n.lu;
+    // The gravity channel: r = u - g(q) has dr/du = 1 and dr/dq = -dg/dq.
+    n.lu += n.lg;
+    n.lx.head(nv_).noalias() -= n.dyn->gravity_dq.transpose() * n.lg;
   }
-  if (!hessians) return;
-
-  n.lxx.setZero();
-  n.lxx.diagonal() = (scale * x_w) * w.state_w.cwiseAbs2();
-  if (ee_w > 0)
-    n.lxx.topLeftCorner(nv, nv).noalias() += (scale * ee_w) * d.ee_jac.transpose() * d.ee_jac;
-  if (terminal) return;
-  const double u_w = scale * w.torque_reg;
-  n.weighted_gravity_dq.noalias() = (u_w * w.torque_w.cwiseAbs2()).asDiagonal() * d.gravity_dq;
-  n.lxx.topLeftCorner(nv, nv).noalias() += d.gravity_dq.transpose() * n.weighted_gravity_dq;
-  n.luu.setZero();
-  n.luu.diagonal() = u_w * w.torque_w.cwiseAbs2();
-  n.lux.leftCols(nv) = -n.weighted_gravity_dq;
-  n.lux.rightCols(nv).setZero();
+  if (hessians) costs_.gaussNewton(n.costs, p, scale, n);
 }
 
 void Ocp::calcDiff(const std::vector<Vec>& xs, const std::vector<Vec>& us, bool hessians) {
   const int N = horizon();
   for (int k = 0; k < N; ++k) {
     dynamics_->calcDiff(*nodes_[k].dyn, xs[k], us[k], dt());
-    costDerivatives(nodes_[k], xs[k], us[k], k, false, hessians);
+    costDerivatives(nodes_[k], xs[k], us[k], false, hessians);
   }
   dynamics_->kinematics(*nodes_[N].dyn, xs[N].head(nv_), true);
-  costDerivatives(nodes_[N], xs[N], xs[N].head(0), N, true, hessians);
+  costDerivatives(nodes_[N], xs[N], xs[N].head(0), true, hessians);
   derivatives_current_ = true;
 }
 
 void Ocp::costDerivatives(int k, const VecRef& x, const VecRef& u, bool hessians) {
   if (!derivatives_current_)
     throw std::logic_error("Ocp::costDerivatives needs calcDiff after the last change");
-  costDerivatives(nodes_[k], x, u, k, k == horizon(), hessians);
+  costDerivatives(nodes_[k], x, u, k == horizon(), hessians);
 }
 
 void Ocp::gradient(std::vector<Vec>& grad) {
@@ -227,16 +230,23 @@ double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us,
   derivatives_current_ = false;
   NodeData& last = nodes_[N];
   dynamics_->kinematics(*last.dyn, xs[N].head(nv_), true);
-  stateGradient(last, xs[N], N, true);
+  const VecRef no_u = xs[N].head(0);
+  clearGradient(last);
+  costs_.addGradient(last.costs, {xs[N], no_u, *last.dyn}, 1.0, last, TermSet::All);
   lambda_next_ = last.lx;
   double squared = 0;
   for (int k = N - 1; k >= 0; --k) {
     NodeData& n = nodes_[k];
-    // rho = lu needs g(q) before the products; they leave the ee_jac that lx needs.
-    dynamics_->ensureCalc(*n.dyn, xs[k], us[k], dt());
-    torqueGradient(n, us[k]);
-    dynamics_->vjp(*n.dyn, xs[k], us[k], dt(), lambda_next_, n.lu, lambda_, grad[k]);
-    stateGradient(n, xs[k], k, false);
+    const VecRef x = xs[k], u = us[k];
+    const NodePoint p{x, u, *n.dyn};
+    // rho = lg needs g(q) before the products; they leave the site Jacobians
+    // that the other terms need.
+    dynamics_->ensureCalc(*n.dyn, x, u, dt());
+    clearGradient(n);
+    costs_.addGradient(n.costs, p, dt(), n, TermSet::WithoutSiteJacobians);
+    dynamics_->vjp(*n.dyn, x, u, dt(), lambda_next_, n.lg, lambda_, grad[k]);
+    costs_.addGradient(n.costs, p, dt(), n, TermSet::SiteJacobiansOnly);
+    n.lu += n.lg;
     grad[k] += n.lu;
     lambda_ += n.lx;
     lambda_.swap(lambda_next_);
@@ -249,8 +259,16 @@ CostTerms Ocp::runningTerms(const VecRef& x, const VecRef& u, const Eigen::Vecto
                             double tracking_weight) {
   require(std::isfinite(tracking_weight) && tracking_weight >= 0,
           "tracking weight must be finite and >= 0");
+  const NodeData& first = nodes_[0];
+  for (int i = 0; i < costs_.size(); ++i) scratch_.costs[i].weight = first.costs[i].weight;
+  scratch_.costs[kEeTracking].weight = tracking_weight;
+  EePosition::setTarget(*scratch_.costs[kEeTracking].residual, target);
+  EeOrientation::setReference(*scratch_.costs[kEeOrientation].residual, orientationTarget(0));
+  updateNeeds(scratch_);
   dynamics_->calc(*scratch_.dyn, x, u, dt());
-  return terms(scratch_, x, u, target, tracking_weight, false);
+  CostTerms terms;
+  costs_.value(scratch_.costs, {x, u, *scratch_.dyn}, &terms);
+  return terms;
 }
 
 Vec Ocp::gravity(const VecRef& q) {

@@ -1,43 +1,40 @@
 // The paper's optimal control problem (configs/paper-setup.md):
 // state x = (q, v), joint torques u, semi-implicit Euler at dt over N nodes,
 //   J = sum_{k<N} dt l_k(x_k, u_k) + l_N(x_N),
-//   l_k = w_k/2 |p_ee(q) - p_k|^2 + w_x/2 |s .* (x - x_ref)|^2 + w_u/2 |t .* (u - g(q))|^2,
-//   l_N = w_N/2 |p_ee(q) - p_N|^2 + w_xN/2 |s .* (x - x_ref)|^2,
-// where each node's tracking weight w_k and target p_k are set by the task
-// (the authors switch weights when the circle starts; harness/scenario.h).
-// Solvers see it through rollout, step, calcDiff and the adjoint gradients.
+// with each node's cost a sum of terms (problems/costs/cost_sum.h), each a
+// residual r under the quadratic activation with a weight per node,
+// w_{i,k}/2 |r_i(x_k, u_k)|^2, in this order:
+//   state_reg       r = s .* (x - x_ref)                (running w_x, terminal w_xN)
+//   ee_tracking     r = p_ee(q) - p_k                   (w_k and p_k set by the task)
+//   torque_reg      r = t .* (u - g(q))                 (running nodes only)
+//   ee_orientation  r = log(R_k^T R_ee(q)), in so(3)    (off unless its weight is > 0)
+// The task sets each node's tracking weight and target (the authors switch
+// weights when the circle starts; harness/scenario.h), and may set each
+// node's orientation reference and weight; any term can be re-weighted per
+// node (setWeight), and a weight of 0 switches a term off at that node.
+// Solvers see it through rollout, step, calcDiff and the adjoint gradients,
+// and read each node's derivatives in node(k).
 #pragma once
 
 #include <memory>
 #include <optional>
 #include <vector>
 
+#include <Eigen/Geometry>
+
+#include "problems/costs/cost_sum.h"
 #include "problems/dynamics.h"
 
 namespace mpc {
-
-// The authors' weights (configs/paper-setup.md). Their OCP library multiplies
-// every terminal weight by dt, hence the derived defaults; the tracking weights
-// of the circle (set when it starts) are not. The two phases' tracking weights
-// are applied to the nodes by the task (harness/scenario.cpp); a new Ocp starts
-// with the tracking phase's.
-struct CostWeights {
-  double ee_tracking = 30.0;           // running nodes, from the task's start
-  double ee_tracking_terminal = 30.0;  // terminal node, from the task's start
-  double ee_reaching = 1.0;            // running nodes, before the task's start
-  std::optional<double> ee_reaching_terminal;  // terminal, before the start; unset: 10 dt
-  double state_reg = 0.01;
-  std::optional<double> state_reg_terminal;    // unset: state_reg dt
-  double torque_reg = 1e-4;
-  Vec state_w;   // s, nx entries; empty: the paper's (20,20,20,10,10,10,10, 2 x7)
-  Vec torque_w;  // t, nu entries; empty: ones
-};
 
 struct OcpSettings {
   int horizon = 5;
   double dt_s = 0.04;
   CostWeights weights;
   Vec x_ref;  // empty: (paper q0, 0)
+  // Every node's orientation reference (world from site, normalised);
+  // unset: the site's orientation at x_ref's configuration.
+  std::optional<Eigen::Quaterniond> ee_orientation_ref;
 };
 
 // Fills the terminal weights left unset with their dt-scaled defaults; throws
@@ -49,19 +46,12 @@ Vec paperInitialConfiguration();
 // The paper's state-regularisation weights s for the 7-dof arm (q, then v).
 Vec paperStateWeights();
 
-struct CostTerms {
-  double ee_tracking = 0, state_reg = 0, torque_reg = 0;
-  double total() const { return ee_tracking + state_reg + torque_reg; }
-};
-
-// One node's derivatives (running nodes use all; the terminal node lx, lxx).
-struct NodeData {
-  NodeData(std::unique_ptr<DynamicsData> dynamics, int nx, int nu);
+// One node: its dynamics cache, its terms' weights and data, and the cost's
+// derivatives (running nodes use all; the terminal node lx, lxx).
+struct NodeData : CostDerivatives {
+  NodeData(std::unique_ptr<DynamicsData> dynamics, std::vector<CostData> terms, int nx, int nu);
   std::unique_ptr<DynamicsData> dyn;  // fx, fu live here
-  Vec lx, lu;
-  Mat lxx, luu, lux;  // Gauss-Newton; lux is nu x nx
-  Mat weighted_gravity_dq;  // scratch: t^2 .* dg/dq
-  Vec state_residual, torque_residual;  // scratch
+  std::vector<CostData> costs;        // by CostTerm
 };
 
 class Ocp {
@@ -85,8 +75,23 @@ class Ocp {
   // tracking phase's (ee_tracking, ee_tracking_terminal).
   void setTarget(int node, const Eigen::Vector3d& p);
   void setTrackingWeight(int node, double weight);
-  const Eigen::Vector3d& target(int node) const { return targets_[node]; }
-  double trackingWeight(int node) const { return tracking_w_[node]; }
+  const Eigen::Vector3d& target(int node) const;
+  double trackingWeight(int node) const { return weight(kEeTracking, node); }
+  // Node 0..N: the orientation term's reference R_k (world from site; any
+  // finite nonzero quaternion, normalised here) and weight (0: off at that
+  // node, and its rotation is not computed there). They start at
+  // settings().ee_orientation_ref and weights.ee_orientation. Throws
+  // std::invalid_argument on a bad node, a zero or non-finite quaternion.
+  void setOrientationTarget(int node, const Eigen::Quaterniond& q);
+  void setOrientationWeight(int node, double weight) { setWeight(kEeOrientation, node, weight); }
+  const Eigen::Quaterniond& orientationTarget(int node) const;
+  double orientationWeight(int node) const { return weight(kEeOrientation, node); }
+  // Any term's weight at node 0..N (finite, >= 0); throws
+  // std::invalid_argument on a bad node or weight, or a nonzero weight at the
+  // terminal node for a term without a terminal part (torque_reg).
+  void setWeight(CostTerm term, int node, double weight);
+  double weight(CostTerm term, int node) const { return nodes_[node].costs[term].weight; }
+  const CostSum& costs() const { return costs_; }
 
   // xs[0] = x0, xs[k+1] = f(xs[k], us[k]); returns J. xs must hold N+1 states.
   double rollout(const std::vector<Vec>& us, std::vector<Vec>& xs);
@@ -102,7 +107,7 @@ class Ocp {
   // pass with the dynamics' vector-Jacobian products: no Jacobian is formed,
   // and a node's dynamics values are reused when its data holds them at
   // (xs[k], us[k]), as after rollout(us, xs). Returns |dJ/dU|. It leaves in
-  // the nodes lu and an lx without the -dg/dq^T lu term, so gradient(grad)
+  // the nodes lu and an lx without the -dg/dq^T lg term, so gradient(grad)
   // needs a new calcDiff after it.
   double gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std::vector<Vec>& grad);
   const NodeData& node(int k) const { return nodes_[k]; }
@@ -112,30 +117,26 @@ class Ocp {
   void costDerivatives(int k, const VecRef& x, const VecRef& u, bool hessians);
 
   // The running cost's terms (not scaled by dt) at one state and torque, with
-  // the tracking term at the given target and weight.
+  // the tracking term at the given target and weight and the other terms as
+  // node 0 has them.
   CostTerms runningTerms(const VecRef& x, const VecRef& u, const Eigen::Vector3d& target,
                          double tracking_weight);
   // g(q), the gravity-compensation torque.
   Vec gravity(const VecRef& q);
 
  private:
-  // Both read ee_pos, gravity (running) and their derivatives from n.dyn.
-  CostTerms terms(NodeData& n, const VecRef& x, const VecRef& u, const Eigen::Vector3d& target,
-                  double tracking_weight, bool terminal) const;
-  void costDerivatives(NodeData& n, const VecRef& x, const VecRef& u, int k, bool terminal,
+  // Reads ee_pos, gravity (running) and their derivatives from n.dyn.
+  void costDerivatives(NodeData& n, const VecRef& x, const VecRef& u, bool terminal,
                        bool hessians) const;
-  // The two parts of the cost gradient that both gradients share: lx from the
-  // tracking (ee_pos, ee_jac) and state terms; lu of the torque term (from
-  // gravity), whose q-derivative -dg/dq^T lu each adds its own way.
-  void stateGradient(NodeData& n, const VecRef& x, int k, bool terminal) const;
-  void torqueGradient(NodeData& n, const VecRef& u) const;
+  void requireNode(int node) const;
+  // The node's dynamics compute the site's rotation iff a term on there reads it.
+  void updateNeeds(NodeData& n) const;
 
   std::shared_ptr<const DynamicsProvider> dynamics_;
   OcpSettings settings_;
   int nv_;
+  CostSum costs_;
   Vec x0_;
-  std::vector<Eigen::Vector3d> targets_;
-  std::vector<double> tracking_w_;
   std::vector<NodeData> nodes_;  // N running nodes and the terminal node
   NodeData scratch_;             // for runningTerms and gravity
   Vec lambda_, lambda_next_;     // adjoint

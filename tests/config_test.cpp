@@ -42,6 +42,28 @@ TEST(Config, TerminalWeightsFollowDtUnlessSet) {
   EXPECT_THROW(loadConfig(kCircle, {"task.schedule=node5"}), InputError);
 }
 
+TEST(Config, OrientationReferenceIsAUnitQuaternionWithinItsTolerance) {
+  const Config c = loadConfig(kCircle, {"ocp.ee_orientation_ref=[0, 0.6, 0.8, 0.0000001]",
+                                        "ocp.weights.ee_orientation=2"});
+  ASSERT_TRUE(c.ocp.ee_orientation_ref);
+  EXPECT_NEAR(c.ocp.ee_orientation_ref->norm(), 1, 1e-15);
+  EXPECT_NEAR(c.ocp.ee_orientation_ref->x(), 0.6, 1e-7);
+  EXPECT_EQ(c.ocp.weights.ee_orientation, 2);
+  EXPECT_EQ(toJson(c)["ocp"]["ee_orientation_ref"].size(), 4u);
+  EXPECT_FALSE(loadConfig(kCircle).ocp.ee_orientation_ref);
+  EXPECT_FALSE(toJson(loadConfig(kCircle))["ocp"].contains("ee_orientation_ref"));
+  for (const char* bad : {"ocp.ee_orientation_ref=[1, 0.01, 0, 0]",
+                          "ocp.ee_orientation_ref=[1, 0, 0]", "ocp.weights.ee_orientation=-1"}) {
+    try {
+      loadConfig(kCircle, {bad});
+      ADD_FAILURE() << bad;
+    } catch (const InputError& e) {
+      const std::string key = std::string(bad).substr(0, std::string(bad).find('='));
+      EXPECT_NE(std::string(e.what()).find(" " + key + ": "), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Config, ResolvedConfigParsesBackToItself) {
   const nlohmann::json resolved =
       toJson(loadConfig(kDisturbance, {"solver.budget.mode=wall_clock", "ocp.horizon=7"}));

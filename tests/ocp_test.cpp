@@ -179,6 +179,40 @@ TEST(Ocp, EachCostTermsAdjointGradientMatchesFiniteDifferencesOnItsOwn) {
   }
 }
 
+// The orientation term on, in the full cost and on its own, on the iiwa and
+// the Panda: each node's reference a rotation of 0.2 + 0.1 k rad from the
+// site's orientation at x_ref.
+TEST(Ocp, AdjointGradientsWithTheOrientationTermMatchFiniteDifferences) {
+  for (const char* model : {"iiwa14", "panda"})
+    for (const char* provider : {"analytic", "mujoco-fd"})
+      for (bool alone : {false, true}) {
+        const auto arm =
+            ArmModel::load(std::string(MPC_SOURCE_DIR) + "/problems/models/" + model + ".xml");
+        OcpSettings settings;
+        settings.horizon = 10;
+        settings.dt_s = 0.02;
+        CostWeights& w = settings.weights;
+        w.ee_orientation = 2;
+        if (alone) {
+          w.ee_tracking = w.ee_tracking_terminal = w.state_reg = w.torque_reg = 0;
+          w.state_reg_terminal = 0.0;
+        }
+        Ocp ocp(makeDynamicsProvider(provider, arm), settings);
+        const Eigen::Quaterniond start = ocp.orientationTarget(0);
+        for (int k = 0; k <= ocp.horizon(); ++k) {
+          ocp.setTarget(k, test::circleTarget(2.0 + k * 0.02));
+          const Eigen::AngleAxisd turn(0.2 + 0.1 * k, Eigen::Vector3d(1, -2, 0.5).normalized());
+          ocp.setOrientationTarget(k, start * Eigen::Quaterniond(turn));
+        }
+        Trajectory t = test::gravityGuess(ocp);
+        std::mt19937 rng(9);
+        for (Vec& u : t.us) u += 0.1 * test::randomTorque(rng, *arm);
+        expectAdjointGradientsMatchFiniteDifferences(
+            ocp, t.us, provider,
+            std::string(model) + ", " + provider + (alone ? ", the term alone" : ", full cost"));
+      }
+}
+
 // The products' gradient is the Jacobians' one, whether the nodes hold the
 // dynamics values at the point (after its rollout) or at another one.
 TEST(Ocp, ProductGradientMatchesTheCalcDiffGradient) {
@@ -247,11 +281,64 @@ TEST(Ocp, ZeroTrackingWeightLeavesOnlyRegularisation) {
   const CostTerms on = ocp.runningTerms(x0, g, test::circleTarget(2.5), 30);
   const CostTerms half = ocp.runningTerms(x0, g, test::circleTarget(2.5), 15);
   const CostTerms off = ocp.runningTerms(x0, g, test::circleTarget(2.5), 0);
-  EXPECT_GT(on.ee_tracking, 0);
-  EXPECT_DOUBLE_EQ(half.ee_tracking, on.ee_tracking / 2);
-  EXPECT_EQ(off.ee_tracking, 0);
-  EXPECT_NEAR(off.state_reg, 0, 1e-15);  // x0 = x_ref
-  EXPECT_NEAR(off.torque_reg, 0, 1e-15);  // u = g(q0)
+  EXPECT_GT(on[kEeTracking], 0);
+  EXPECT_DOUBLE_EQ(half[kEeTracking], on[kEeTracking] / 2);
+  EXPECT_EQ(off[kEeTracking], 0);
+  EXPECT_NEAR(off[kStateReg], 0, 1e-15);   // x0 = x_ref
+  EXPECT_NEAR(off[kTorqueReg], 0, 1e-15);  // u = g(q0)
+}
+
+TEST(Ocp, TheOrientationTermIsOffByDefaultAndItsRotationComputedOnlyWhereItIsOn) {
+  Ocp ocp = test::paperOcp();
+  for (int k = 0; k <= ocp.horizon(); ++k) {
+    EXPECT_EQ(ocp.orientationWeight(k), 0);
+    EXPECT_FALSE(ocp.node(k).dyn->with_site_rotation) << "node " << k;
+  }
+  ocp.setOrientationWeight(2, 1.5);
+  for (int k = 0; k <= ocp.horizon(); ++k)
+    EXPECT_EQ(ocp.node(k).dyn->with_site_rotation, k == 2) << "node " << k;
+  ocp.setOrientationWeight(2, 0);
+  EXPECT_FALSE(ocp.node(2).dyn->with_site_rotation);
+}
+
+// The default reference is the site's orientation at x_ref, so the term is
+// zero there; a rotation of a about the site's own z axis costs w/2 a^2.
+TEST(Ocp, OrientationReferenceDefaultsToTheSitesAtXRef) {
+  Ocp ocp = test::paperOcp();
+  const Vec x_ref = ocp.settings().x_ref;
+  const Vec g = ocp.gravity(x_ref.head(ocp.nu()));
+  ocp.setOrientationWeight(0, 3);
+  EXPECT_NEAR(ocp.runningTerms(x_ref, g, test::circleTarget(2.5), 30)[kEeOrientation], 0, 1e-28);
+  const Eigen::AngleAxisd about_z(0.4, Eigen::Vector3d::UnitZ());
+  const Eigen::Quaterniond turned = ocp.orientationTarget(0) * Eigen::Quaterniond(about_z);
+  ocp.setOrientationTarget(0, Eigen::Quaterniond(2 * turned.coeffs()));  // normalised
+  EXPECT_NEAR(ocp.orientationTarget(0).norm(), 1, 1e-15);
+  EXPECT_NEAR(ocp.runningTerms(x_ref, g, test::circleTarget(2.5), 30)[kEeOrientation],
+              0.5 * 3 * 0.4 * 0.4, 1e-12);
+  EXPECT_THROW(ocp.setOrientationTarget(0, Eigen::Quaterniond(0, 0, 0, 0)), std::invalid_argument);
+  EXPECT_THROW(ocp.setOrientationTarget(ocp.horizon() + 1, turned), std::invalid_argument);
+}
+
+TEST(Ocp, TermsAreReweightedPerNodeAndTheTorqueTermHasNoTerminalPart) {
+  Ocp ocp = test::paperOcp();
+  EXPECT_EQ(ocp.costs().size(), kCostTermCount);
+  for (int i = 0; i < kCostTermCount; ++i)
+    EXPECT_EQ(ocp.costs().index(kCostTermNames[i]), i) << kCostTermNames[i];
+  EXPECT_EQ(ocp.costs().index("ee_trackin"), -1);
+  const Vec x = ocp.initialState();
+  Vec u = ocp.gravity(x.head(ocp.nu()));
+  u[0] += 1;
+  const CostTerms before = ocp.runningTerms(x, u, test::circleTarget(2.5), 30);
+  ocp.setWeight(kTorqueReg, 0, 2 * ocp.weight(kTorqueReg, 0));
+  ocp.setWeight(kStateReg, 0, 0);
+  const CostTerms after = ocp.runningTerms(x, u, test::circleTarget(2.5), 30);
+  EXPECT_DOUBLE_EQ(after[kTorqueReg], 2 * before[kTorqueReg]);
+  EXPECT_EQ(after[kStateReg], 0);
+  EXPECT_EQ(after[kEeTracking], before[kEeTracking]);
+  EXPECT_EQ(ocp.weight(kTorqueReg, ocp.horizon()), 0);
+  EXPECT_THROW(ocp.setWeight(kTorqueReg, ocp.horizon(), 1), std::invalid_argument);
+  EXPECT_THROW(ocp.setWeight(kStateReg, 1, -1), std::invalid_argument);
+  EXPECT_NO_THROW(ocp.setWeight(kStateReg, ocp.horizon(), 1));
 }
 
 }  // namespace

@@ -1,0 +1,55 @@
+#include "problems/costs/cost.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace mpc {
+
+CostDerivatives::CostDerivatives(int nx, int nu)
+    : lx(Vec::Zero(nx)),
+      lu(Vec::Zero(nu)),
+      lg(Vec::Zero(nu)),
+      lxx(Mat::Zero(nx, nx)),
+      luu(Mat::Zero(nu, nu)),
+      lux(Mat::Zero(nu, nx)) {}
+
+Cost::Cost(std::string name, std::unique_ptr<const Residual> residual, double running_weight,
+           double terminal_weight)
+    : name_(std::move(name)),
+      residual_(std::move(residual)),
+      running_weight_(running_weight),
+      terminal_weight_(terminal_weight) {
+  for (double w : {running_weight, terminal_weight})
+    if (!(std::isfinite(w) && w >= 0))
+      throw std::invalid_argument("ocp.weights." + name_ + ": weights must be finite and >= 0");
+  if (!hasTerminal() && terminal_weight != 0)
+    throw std::invalid_argument("ocp.weights." + name_ + ": the term has no terminal part");
+}
+
+CostData Cost::createData(bool terminal) const {
+  return {terminal ? terminal_weight_ : running_weight_, residual_->createData()};
+}
+
+double Cost::value(CostData& d, const NodePoint& p) const {
+  residual_->calc(*d.residual, p);
+  const Vec& r = d.residual->r;
+  // A 3-vector (the end-effector residuals) takes Eigen's fixed-size,
+  // unrolled sum, as the residuals' products with it do: faster, and the sum
+  // in the order the OCP had before its terms became a list.
+  const double squared =
+      r.size() == 3 ? Eigen::Map<const Eigen::Vector3d>(r.data()).squaredNorm() : r.squaredNorm();
+  return 0.5 * d.weight * squared;
+}
+
+void Cost::addGradient(CostData& d, const NodePoint& p, double scale, CostDerivatives& out) const {
+  residual_->calc(*d.residual, p);
+  // The quadratic activation's gradient is r itself.
+  residual_->addVjp(*d.residual, p, scale * d.weight, d.residual->r, out);
+}
+
+void Cost::addGaussNewton(CostData& d, const NodePoint& p, double scale,
+                          CostDerivatives& out) const {
+  residual_->addGaussNewton(*d.residual, p, scale * d.weight, out);
+}
+
+}  // namespace mpc

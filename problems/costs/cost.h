@@ -1,0 +1,48 @@
+// A cost term: a named residual under the quadratic activation, weighted per
+// node (Crocoddyl's cost model over a residual model):
+//   l(x, u) = w/2 |r(x, u)|^2,  l_x = w R_x^T r,  Gauss-Newton l_xx = w R_x^T R_x,
+// w the node's weight (0 switches the term off there). A per-entry weighting
+// belongs in the residual (the state term's r = s .* (x - x_ref)), so that the
+// activation stays 1/2 |r|^2; another activation would be one more class here.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "problems/costs/residual.h"
+
+namespace mpc {
+
+// One node's state of one term: its weight there and its residual's data
+// (with the node's target, where the residual has one).
+struct CostData {
+  double weight = 0;
+  std::unique_ptr<ResidualData> residual;
+};
+
+class Cost {
+ public:
+  // Throws std::invalid_argument on a negative or non-finite weight, or a
+  // nonzero terminal weight for a residual that needs u.
+  Cost(std::string name, std::unique_ptr<const Residual> residual, double running_weight,
+       double terminal_weight);
+
+  const std::string& name() const { return name_; }
+  const Residual& residual() const { return *residual_; }
+  // A term that needs u has no terminal part: its terminal weight is 0.
+  bool hasTerminal() const { return !(residual_->needs() & kNeedsControl); }
+  CostData createData(bool terminal) const;
+
+  // The value, gradient and Gauss-Newton Hessian at p, times scale (dt for a
+  // running node) and the node's weight. addGaussNewton follows addGradient at p.
+  double value(CostData& d, const NodePoint& p) const;
+  void addGradient(CostData& d, const NodePoint& p, double scale, CostDerivatives& out) const;
+  void addGaussNewton(CostData& d, const NodePoint& p, double scale, CostDerivatives& out) const;
+
+ private:
+  std::string name_;
+  std::unique_ptr<const Residual> residual_;
+  double running_weight_, terminal_weight_;
+};
+
+}  // namespace mpc

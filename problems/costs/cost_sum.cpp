@@ -1,0 +1,84 @@
+#include "problems/costs/cost_sum.h"
+
+#include "problems/costs/ee_orientation.h"
+#include "problems/costs/ee_position.h"
+#include "problems/costs/state_regularisation.h"
+#include "problems/costs/torque_regularisation.h"
+
+namespace mpc {
+
+double CostTerms::total() const {
+  double sum = 0;
+  for (double v : value) sum += v;
+  return sum;
+}
+
+CostSum::CostSum(const CostWeights& w, const Vec& x_ref, int nv) {
+  costs_.reserve(kCostTermCount);
+  // In CostTerm's order. The tracking term starts in the tracking phase.
+  costs_.emplace_back(kCostTermNames[kStateReg],
+                      std::make_unique<StateRegularisation>(w.state_w, x_ref), w.state_reg,
+                      *w.state_reg_terminal);
+  costs_.emplace_back(kCostTermNames[kEeTracking], std::make_unique<EePosition>(), w.ee_tracking,
+                      w.ee_tracking_terminal);
+  costs_.emplace_back(kCostTermNames[kTorqueReg],
+                      std::make_unique<TorqueRegularisation>(w.torque_w), w.torque_reg, 0.0);
+  costs_.emplace_back(kCostTermNames[kEeOrientation], std::make_unique<EeOrientation>(nv),
+                      w.ee_orientation, w.ee_orientation);
+}
+
+int CostSum::index(std::string_view name) const {
+  for (int i = 0; i < size(); ++i)
+    if (costs_[i].name() == name) return i;
+  return -1;
+}
+
+std::vector<CostData> CostSum::createData(bool terminal) const {
+  std::vector<CostData> d;
+  d.reserve(costs_.size());
+  for (const Cost& c : costs_) d.push_back(c.createData(terminal));
+  return d;
+}
+
+bool CostSum::needs(const std::vector<CostData>& d, unsigned what) const {
+  for (int i = 0; i < size(); ++i)
+    if (d[i].weight > 0 && (costs_[i].residual().needs() & what)) return true;
+  return false;
+}
+
+// A term whose weight is 0 at the node is skipped, so it reads nothing there
+// (no orientation is computed while its term is off, no NaN of it enters).
+double CostSum::value(std::vector<CostData>& d, const NodePoint& p, CostTerms* terms) const {
+  double sum = 0;
+  for (int i = 0; i < size(); ++i) {
+    if (d[i].weight == 0) continue;
+    const double v = costs_[i].value(d[i], p);
+    if (terms) terms->value[i] = v;
+    sum += v;
+  }
+  return sum;
+}
+
+void CostSum::addGradient(std::vector<CostData>& d, const NodePoint& p, double scale,
+                          CostDerivatives& out, TermSet which) const {
+  for (int i = 0; i < size(); ++i) {
+    if (d[i].weight == 0) continue;
+    const bool site_jacobians =
+        costs_[i].residual().needs() & (kNeedsSitePosition | kNeedsSiteRotation);
+    if ((which == TermSet::WithoutSiteJacobians && site_jacobians) ||
+        (which == TermSet::SiteJacobiansOnly && !site_jacobians))
+      continue;
+    costs_[i].addGradient(d[i], p, scale, out);
+  }
+}
+
+void CostSum::gaussNewton(std::vector<CostData>& d, const NodePoint& p, double scale,
+                          CostDerivatives& out) const {
+  out.lxx.setZero();
+  out.luu.setZero();
+  out.lux.setZero();
+  for (int i = 0; i < size(); ++i)
+    if (d[i].weight > 0) costs_[i].addGaussNewton(d[i], p, scale, out);
+}
+
+}  // namespace mpc

@@ -1,0 +1,85 @@
+// A residual r(x, u) of one OCP node and its derivatives, computed from the
+// node's state, control and DynamicsData cache (Crocoddyl's residual model):
+// a cost (problems/costs/cost.h) puts one under an activation and a weight,
+// and a constraint g(x, u) <= 0 can use the same interface (calc for g,
+// jacobians() for g_x, g_u, addVjp for g_x^T lambda).
+//
+// The Jacobians are used in two forms. jacobians() writes them dense, for a
+// caller that needs the matrices (tests, constraint solvers). The cost's hot
+// paths use the products addVjp (R^T g) and addGaussNewton (R^T R) instead,
+// which each residual writes for its structure (diagonal, or the provider's
+// 3 x nv site Jacobian), so that no dense Jacobian is formed per iteration.
+#pragma once
+
+#include <memory>
+
+#include "problems/dynamics.h"
+
+namespace mpc {
+
+// Where one node's residuals are evaluated. u is empty at the terminal node.
+struct NodePoint {
+  const VecRef& x;
+  const VecRef& u;
+  const DynamicsData& dyn;
+};
+
+// One node's cost derivatives, summed over its terms. lg is the gradient in
+// the "gravity residual" u - g(q): a term that depends on g(q) only through
+// it writes its gradient there instead of into lu and lx; the OCP adds it to
+// lu and its q-part -dg/dq^T lg to lx (from gravity_dq), or hands it to the
+// provider's vjp as rho, so the adjoint gradient never forms dg/dq.
+struct CostDerivatives {
+  CostDerivatives(int nx, int nu);
+  Vec lx, lu, lg;
+  Mat lxx, luu, lux;  // Gauss-Newton; lux is nu x nx
+};
+
+// What a residual reads from DynamicsData besides x and u: the providers fill
+// the site's rotation only for nodes whose terms ask for it.
+enum Needs : unsigned {
+  kNeedsSitePosition = 1u << 0,  // ee_pos, and ee_jac for derivatives
+  kNeedsSiteRotation = 1u << 1,  // ee_rot, and ee_ang_jac for derivatives
+  kNeedsGravity = 1u << 2,       // gravity, and gravity_dq for derivatives
+  kNeedsControl = 1u << 3,       // u: the term has no terminal part
+};
+
+// Per-node scratch and per-node parameters (a target) of one residual.
+struct ResidualData {
+  explicit ResidualData(int size) : r(Vec::Zero(size)) {}
+  virtual ~ResidualData() = default;
+  Vec r;
+};
+
+// Immutable, shared by every node; what differs per node lives in its data.
+class Residual {
+ public:
+  Residual(int size, unsigned needs) : size_(size), needs_(needs) {}
+  virtual ~Residual() = default;
+  int size() const { return size_; }
+  unsigned needs() const { return needs_; }
+  virtual std::unique_ptr<ResidualData> createData() const {
+    return std::make_unique<ResidualData>(size_);
+  }
+
+  // d.r at p.
+  virtual void calc(ResidualData& d, const NodePoint& p) const = 0;
+  // dr/dx (size x nx) and dr/du (size x nu, zero columns at the terminal
+  // node) at p, after calc at p with derivatives in p.dyn. rx and ru must
+  // have their sizes.
+  virtual void jacobians(ResidualData& d, const NodePoint& p, Mat& rx, Mat& ru) const = 0;
+  // out += c (dr/dx, dr/du)^T g (a residual in u - g(q) writes into out.lg,
+  // see CostDerivatives), after calc at p with derivatives in p.dyn.
+  virtual void addVjp(ResidualData& d, const NodePoint& p, double c, const Vec& g,
+                      CostDerivatives& out) const = 0;
+  // out += c R^T R in lxx, luu, lux (R = (dr/dx, dr/du), the Gauss-Newton
+  // Hessian of c/2 |r|^2), after addVjp at p.
+  virtual void addGaussNewton(ResidualData& d, const NodePoint& p, double c,
+                              CostDerivatives& out) const = 0;
+
+ private:
+  int size_;
+  unsigned needs_;
+};
+
+}  // namespace mpc
