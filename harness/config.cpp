@@ -188,6 +188,7 @@ void parseOcp(Params& p, Config& c) {
   if (w.has("state_reg_terminal"))
     cw.state_reg_terminal = w.number("state_reg_terminal", 0, 0, kInf);
   cw.torque_reg = w.number("torque_reg", cw.torque_reg, 0, kInf);
+  cw.ee_orientation = w.number("ee_orientation", cw.ee_orientation, 0, kInf);
   const int nv = c.arm->nv();
   if (!w.has("state_w")) fail(w.keyPath("state_w"), noModelDefault(c));
   cw.state_w = vector(w, "state_w", Vec(), 2 * nv);
@@ -199,6 +200,15 @@ void parseOcp(Params& p, Config& c) {
     if (!(cw.torque_w[i] >= 0))
       fail(w.keyPath("torque_w") + "[" + std::to_string(i) + "]", "must be >= 0");
   w.finish();
+  // [w, x, y, z], of unit norm within 1e-6 (then normalised to it).
+  const Vec q = vector(o, "ee_orientation_ref", Vec(), 4);
+  if (q.size() == 4) {
+    if (!(std::abs(q.norm() - 1) <= 1e-6))
+      fail(o.keyPath("ee_orientation_ref"),
+           "must be a unit quaternion [w, x, y, z] (norm within 1e-6 of 1, got " +
+               show(q.norm()) + ")");
+    s.ee_orientation_ref = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+  }
   o.finish();
   resolveDerivedWeights(s);
 }
@@ -427,9 +437,9 @@ nlohmann::json torqueBoundsJson(const ControlBounds& b) {
   for (int i = 0; i < b.lower.size(); ++i) limits.push_back({b.lower[i], b.upper[i]});
   return {{"enabled", true}, {"limits_nm", limits}};
 }
-}  // namespace
 
-nlohmann::json toJson(const Config& c) {
+// The resolved config but for ocp.ee_orientation_ref, which toJson adds when set.
+nlohmann::json keysWithValues(const Config& c) {
   const CostWeights& w = c.ocp.weights;
   nlohmann::json pushes = nlohmann::json::array();
   for (const Push& p : c.disturbance.pushes)
@@ -454,7 +464,8 @@ nlohmann::json toJson(const Config& c) {
               {"state_reg_terminal", w.state_reg_terminal.value()},
               {"torque_reg", w.torque_reg},
               {"state_w", toJson(w.state_w)},
-              {"torque_w", toJson(w.torque_w)}}}}},
+              {"torque_w", toJson(w.torque_w)},
+              {"ee_orientation", w.ee_orientation}}}}},
           {"constraints", {{"torque", torqueBoundsJson(c.ocp.control_bounds)}}},
           {"initial_q", toJson(c.initial_q)},
           {"task",
@@ -492,6 +503,16 @@ nlohmann::json toJson(const Config& c) {
             {"timestep_s", c.plant.timestep_s}}}};
   j["task"].update(c.task.motion->keys());
   return j;
+}
+}  // namespace
+
+nlohmann::json toJson(const Config& c) {
+  nlohmann::json json = keysWithValues(c);
+  // Only when set: unset it is the site's orientation at x_ref, and a config
+  // may not spell a default as null.
+  if (const auto& q = c.ocp.ee_orientation_ref)
+    json["ocp"]["ee_orientation_ref"] = {q->w(), q->x(), q->y(), q->z()};
+  return json;
 }
 
 std::string applyOverride(nlohmann::json& doc, const std::string& assignment) {
