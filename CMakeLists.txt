@@ -52,7 +52,7 @@ find_package(OpenGL REQUIRED COMPONENTS EGL)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 # The dependency order is harness -> solvers -> problems.
-file(GLOB PROBLEM_SOURCES CONFIGURE_DEPENDS problems/*.cpp)
+file(GLOB PROBLEM_SOURCES CONFIGURE_DEPENDS problems/*.cpp problems/constraints/*.cpp)
 add_library(mpc_problems STATIC ${PROBLEM_SOURCES})
 target_include_directories(mpc_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mpc_problems PUBLIC Eigen3::Eigen mujoco::mujoco)

@@ -71,6 +71,8 @@ struct Simulation {
   std::vector<CycleRecord> records;
   std::vector<double> torques_nm;  // nv per record
   std::vector<double> positions_rad;  // the plant's q, nv per record
+  // Per record, each constraint family's violation at the plant's state.
+  std::vector<double> violations;
   bool diverged = false;
   long diverged_at = -1;
   std::string cause;
@@ -229,6 +231,11 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
   sim.records.reserve(cycles);
   sim.torques_nm.reserve(cycles * nv);
   sim.positions_rad.reserve(cycles * nv);
+  // The constraints at the plant's state: its q, v and site position.
+  const ConstraintSet& constraints = ocp.constraints();
+  const auto plant_state = c.dynamics->createData();
+  Vec g(constraints.dim());
+  sim.violations.reserve(cycles * constraints.families().size());
   size_t next_sample = 0;
   Progress progress(request.progress, request.label, c.duration_s);
 
@@ -290,6 +297,12 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
     r.saturated = saturated;
     sim.torques_nm.insert(sim.torques_nm.end(), applied.data(), applied.data() + nv);
     sim.positions_rad.insert(sim.positions_rad.end(), x.data(), x.data() + nv);
+    if (!constraints.empty()) {
+      plant_state->ee_pos = r.ee_m;
+      constraints.calc(*plant_state, x, g);
+      for (const ConstraintSet::Family& f : constraints.families())
+        sim.violations.push_back(violation(g, f.row, f.residual->dim()));
+    }
 
     mju_copy(d->ctrl, applied.data(), nv);
     mju_copy3(d->xfrc_applied + 6 * body, r.force_n.data());
@@ -362,6 +375,9 @@ RunResult runClosedLoop(const Config& c, const RunOptions& options) {
                       {"per_iteration_fit", per_iteration_fit},
                       {"build", buildInfo()}});
   if (!reference_json.is_null()) run.metrics["reference_run"] = reference_json;
+  const ConstraintSet constraints(c.ocp.constraints, c.arm->nv());
+  if (!constraints.empty())
+    run.metrics["constraints"] = constraintMetrics(c, constraints, sim.violations, plant_dt);
   if (sim.diverged) {
     run.metrics["diverged_at_cycle"] = sim.diverged_at;
     run.metrics["divergence"] = sim.cause;

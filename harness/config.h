@@ -23,7 +23,9 @@ class InputError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-const char* const kScenarioNames[] = {"circle", "disturbance"};
+// The constrained circles are the circle with constraints (their configs).
+const char* const kScenarioNames[] = {"circle", "disturbance", "circle-wall",
+                                      "circle-joint-limit"};
 
 // How the nodes get their targets and tracking weights (harness/scenario.h):
 // by the cycle's phase with the terminal node at running node N-1's target

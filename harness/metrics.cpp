@@ -135,6 +135,39 @@ nlohmann::json finiteOrNull(double x) {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
 }
 
+nlohmann::json violationMetrics(const std::string& name, const std::vector<double>& violation,
+                                double dt_s) {
+  double integral = 0;
+  size_t above = 0;
+  for (double v : violation) {
+    integral += v * dt_s;
+    above += v > 1e-4;
+  }
+  return {{"family", name},
+          {"max", finiteOrNull(maxOf(violation))},
+          {"integral", integral},
+          {"fraction_above_1e-4",
+           finiteOrNull(violation.empty() ? kNaN : static_cast<double>(above) / violation.size())}};
+}
+
+nlohmann::json constraintMetrics(const Config& config, const ConstraintSet& constraints,
+                                 const std::vector<double>& violations, double dt) {
+  const size_t families = constraints.families().size();
+  const size_t cycles = families == 0 ? 0 : violations.size() / families;
+  const double score_to_s = std::min(config.task.score_to_s, config.duration_s);
+  const size_t from = std::min(cycleAt(config.task.score_from_s, dt), cycles);
+  const size_t to = std::min(cycleAt(score_to_s, dt), cycles);
+  nlohmann::json out = nlohmann::json::object();
+  std::vector<double> scored;
+  for (size_t f = 0; f < families; ++f) {
+    scored.clear();
+    for (size_t i = from; i < to; ++i) scored.push_back(violations[i * families + f]);
+    const char* name = constraints.families()[f].residual->name();
+    out[name] = violationMetrics(name, scored, dt);
+  }
+  return out;
+}
+
 nlohmann::json cycleMetrics(const Config& config, const std::vector<CycleRecord>& cycles,
                             const std::vector<CycleRecord>& reference, double dt) {
   const double score_to_s = std::min(config.task.score_to_s, config.duration_s);

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "harness/config.h"
@@ -34,6 +35,16 @@ double percentile(const std::vector<double>& sorted, double p);
 // time_per_iteration, deadline_misses, torque_saturation_fraction,
 // scored_window_s, scored_cycles and, for runs with pushes, pushes: each
 // push's response measured against `reference`, the same run without pushes.
+// One constraint family's violation v_i >= 0 (its unit: m, rad, rad/s) in
+// each cycle of the scored window: {family, max, integral (sum v_i dt, unit
+// s), fraction_above_1e-4 (of the window's cycles)}.
+nlohmann::json violationMetrics(const std::string& name, const std::vector<double>& violation,
+                                double dt_s);
+// violationMetrics of every family of the run, keyed by name: violations
+// holds each record's families in the set's order.
+nlohmann::json constraintMetrics(const Config& config, const ConstraintSet& constraints,
+                                 const std::vector<double>& violations, double plant_dt_s);
+
 nlohmann::json cycleMetrics(const Config& config, const std::vector<CycleRecord>& cycles,
                             const std::vector<CycleRecord>& reference, double plant_dt_s);
 

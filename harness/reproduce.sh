@@ -57,6 +57,8 @@ plot ee_position.py agd="$runs/circle-agd.csv" ddp="$runs/circle-ddp.csv" \
   ipopt="$runs/circle-ipopt.csv" --out "$figs/ee_position"
 plot convergence.py "$runs/solve-n5.json" "$runs/solve-n20.json" --out "$figs/convergence"
 plot solver_bars.py "$runs"/circle-*.json --scenario circle --out "$figs/solver_bars"
+plot constraints_paths.py "$runs"/circle-wall-*.json "$runs"/circle-joint-limit-*.json \
+  --out "$figs/constraints_paths"
 
 # Videos (`mpcbench render`, both at once on two cores): the disturbance
 # scenario AGD | DDP and the circle; then a strip of the side-by-side frames

@@ -48,6 +48,8 @@ FIGURES = [
     ("ee_position", "Figure 3: end-effector x, y, z against time, with the target and Ipopt's run"),
     ("convergence", "Figure 4: convergence study, suboptimality against iterations and wall time"),
     ("solver_bars", "Figure 5: tracking error and solve time per solver, paper budget and equal compute"),
+    ("constraints_paths", "Figure 6: the constrained scenarios: the end-effector path against the "
+     "table (circle-wall), the limited joint against time (circle-joint-limit)"),
 ]
 # What harness/reproduce.sh renders with `mpcbench render` into OUTDIR/videos/.
 VIDEOS = [
@@ -181,6 +183,19 @@ def ordered(runs, scenario):
     chosen = [m for m in runs.values() if m["scenario"] == scenario]
     solvers = solver_order(m["solver"] for m in chosen)
     return sorted(chosen, key=lambda m: (order[kind(m)], solvers.index(m["solver"])))
+
+
+def constraint_table(runs, scenario):
+    """Per run and constraint family its violation metrics, or None without constraints."""
+    rows = []
+    for m in ordered(runs, scenario):
+        for family, v in m.get("constraints", {}).items():
+            rows.append([m["solver"], budget_text(m), family, num(v["max"]), num(v["integral"]),
+                         percent(v["fraction_above_1e-4"])])
+    if not rows:
+        return None
+    return table(["solver", "budget", "family", "max violation", "integral (unit s)",
+                  "cycles violating > 1e-4"], rows)
 
 
 def scenario_table(runs, scenario):
@@ -516,6 +531,12 @@ def write_report(outdir):
                   "per-solve overhead; in brackets the whole solve time over the iterations, "
                   "overhead included.",
                   scenario_table(runs, scenario)]
+        constraints = constraint_table(runs, scenario)
+        if constraints:
+            parts += ["Constraint violation v = max(0, max_i g_i) at the plant's state, per family, "
+                      "over the scored window (m for `ee_half_spaces`, rad for `joint_position`, "
+                      "rad/s for `joint_velocity`); only `agd-al` and `ipopt` see the constraints.",
+                      constraints]
         if scenario == "disturbance":
             parts += ["Per push: peak deviation from the same run without pushes, and the time "
                       "from the push's end until the deviation stays below its threshold.",

@@ -47,6 +47,7 @@ Ocp::Ocp(std::shared_ptr<const DynamicsProvider> dynamics, OcpSettings settings)
     : dynamics_(std::move(dynamics)),
       settings_(std::move(settings)),
       nv_(dynamics_->nv()),
+      constraints_(settings_.constraints, nv_),
       scratch_(dynamics_->createData(), 2 * nv_, nv_),
       lambda_(2 * nv_),
       lambda_next_(2 * nv_) {
@@ -221,13 +222,14 @@ void Ocp::gradient(std::vector<Vec>& grad) {
   }
 }
 
-double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us,
-                     std::vector<Vec>& grad) {
+double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std::vector<Vec>& grad,
+                     const StateGradientHook* hook) {
   const int N = horizon();
   derivatives_current_ = false;
   NodeData& last = nodes_[N];
   dynamics_->kinematics(*last.dyn, xs[N].head(nv_), true);
   stateGradient(last, xs[N], N, true);
+  if (hook) hook->addStateGradient(N, *last.dyn, xs[N], last.lx);
   lambda_next_ = last.lx;
   double squared = 0;
   for (int k = N - 1; k >= 0; --k) {
@@ -237,6 +239,7 @@ double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us,
     torqueGradient(n, us[k]);
     dynamics_->vjp(*n.dyn, xs[k], us[k], dt(), lambda_next_, n.lu, lambda_, grad[k]);
     stateGradient(n, xs[k], k, false);
+    if (hook && k > 0) hook->addStateGradient(k, *n.dyn, xs[k], n.lx);
     grad[k] += n.lu;
     lambda_ += n.lx;
     lambda_.swap(lambda_next_);

@@ -6,12 +6,17 @@
 // where each node's tracking weight w_k and target p_k are set by the task
 // (the authors switch weights when the circle starts; harness/scenario.h).
 // Solvers see it through rollout, step, calcDiff and the adjoint gradients.
+// Inequality constraints g(x_k) <= 0 on nodes 1..N ride along as constraints()
+// (problems/constraints/): the OCP's cost ignores them; the solvers that
+// handle them (agd-al, ipopt) read them, with the adjoint gradient's hook for
+// a penalty's gradient.
 #pragma once
 
 #include <memory>
 #include <optional>
 #include <vector>
 
+#include "problems/constraints/constraint_set.h"
 #include "problems/dynamics.h"
 
 namespace mpc {
@@ -38,6 +43,7 @@ struct OcpSettings {
   double dt_s = 0.04;
   CostWeights weights;
   Vec x_ref;  // empty: (paper q0, 0)
+  ConstraintSettings constraints;  // every family off by default
 };
 
 // Fills the terminal weights left unset with their dt-scaled defaults; throws
@@ -64,6 +70,17 @@ struct NodeData {
   Vec state_residual, torque_residual;  // scratch
 };
 
+// What a solver adds to the states' cost gradients lx of nodes 1..N before
+// the adjoint pass propagates them (an augmented Lagrangian's penalty, whose
+// gradient is (dg/dx)^T w). d holds ee_pos and ee_jac at x's q.
+class StateGradientHook {
+ public:
+  virtual void addStateGradient(int k, const DynamicsData& d, const VecRef& x, Vec& lx) const = 0;
+
+ protected:
+  ~StateGradientHook() = default;
+};
+
 class Ocp {
  public:
   // Throws std::invalid_argument naming the setting on a bad horizon, dt or weight size.
@@ -76,6 +93,8 @@ class Ocp {
   // Every weight resolved (resolveDerivedWeights).
   const OcpSettings& settings() const { return settings_; }
   const DynamicsProvider& dynamics() const { return *dynamics_; }
+  // g(x_k) <= 0 on nodes 1..N, built from settings().constraints.
+  const ConstraintSet& constraints() const { return constraints_; }
 
   // Throws std::invalid_argument on a wrong size or a non-finite entry.
   void setInitialState(const VecRef& x0);
@@ -103,8 +122,10 @@ class Ocp {
   // and a node's dynamics values are reused when its data holds them at
   // (xs[k], us[k]), as after rollout(us, xs). Returns |dJ/dU|. It leaves in
   // the nodes lu and an lx without the -dg/dq^T lu term, so gradient(grad)
-  // needs a new calcDiff after it.
-  double gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std::vector<Vec>& grad);
+  // needs a new calcDiff after it. With a hook, the gradient is that of J
+  // plus whatever the hook adds to the nodes' lx.
+  double gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std::vector<Vec>& grad,
+                  const StateGradientHook* hook = nullptr);
   const NodeData& node(int k) const { return nodes_[k]; }
   // Node k's cost derivatives alone, from the kinematics and gravity terms the
   // last calcDiff left in node(k).dyn (calcDiff's cost part, for benchmarks);
@@ -133,6 +154,7 @@ class Ocp {
   std::shared_ptr<const DynamicsProvider> dynamics_;
   OcpSettings settings_;
   int nv_;
+  ConstraintSet constraints_;
   Vec x0_;
   std::vector<Eigen::Vector3d> targets_;
   std::vector<double> tracking_w_;

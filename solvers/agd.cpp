@@ -35,6 +35,11 @@ void AgdSolver::reset() {
 }
 
 SolveResult AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
+  return solve(ocp, t, budget, nullptr);
+}
+
+SolveResult AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget,
+                             AgdAugmentation* augmentation) {
   SolveResult result;
   BudgetTracker tracker(budget, result);
   if (s_.reset_moments || static_cast<int>(m_.size()) != ocp.horizon()) reset();
@@ -43,12 +48,22 @@ SolveResult AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
   resizeControls(ocp, grad_);
   resizeControls(ocp, previous_us_);
 
-  double cost = timedRollout(ocp, t.us, t.xs, result.times);
+  // The augmentation's constraint values count as part of the rollout.
+  const auto rollout = [&] {
+    const double cost = timedRollout(ocp, t.us, t.xs, result.times);
+    if (augmentation && std::isfinite(cost)) {
+      Stopwatch clock;
+      augmentation->rolledOut(ocp, t.xs);
+      result.times.rollout_us += clock.us();
+    }
+    return cost;
+  };
+  double cost = rollout();
   result.initial_cost = cost;
   double grad_norm = std::numeric_limits<double>::quiet_NaN();
   if (!std::isfinite(cost)) tracker.diverged();
   for (int k = 0; tracker.mayStart(); ++k) {
-    grad_norm = timedGradient(ocp, t.xs, t.us, grad_, result.times);
+    grad_norm = timedGradient(ocp, t.xs, t.us, grad_, result.times, augmentation);
     if (tracker.converged(grad_norm)) break;
     Stopwatch clock;
     const double m_scale = 1.0 / (1.0 - std::pow(s_.beta1, k + 2));
@@ -61,15 +76,16 @@ SolveResult AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
           s_.alpha * (m_scale * m_[n].array()) / ((v_scale * v_[n].array()).sqrt() + s_.eps);
     }
     result.times.algebra_us += clock.us();
-    const double trial = timedRollout(ocp, t.us, t.xs, result.times);
+    const double trial = rollout();
     if (!std::isfinite(trial)) {
       t.us.swap(previous_us_);
-      cost = timedRollout(ocp, t.us, t.xs, result.times);
+      cost = rollout();
       tracker.diverged();
       break;
     }
     cost = trial;
     tracker.record(cost, grad_norm);
+    if (augmentation) augmentation->iterationDone(k);
   }
   tracker.finish(cost, grad_norm);
   return result;

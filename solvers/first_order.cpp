@@ -10,9 +10,9 @@ double timedRollout(Ocp& ocp, const std::vector<Vec>& us, std::vector<Vec>& xs, 
 }
 
 double timedGradient(Ocp& ocp, const std::vector<Vec>& xs, const std::vector<Vec>& us,
-                     std::vector<Vec>& grad, SolveTimes& t) {
+                     std::vector<Vec>& grad, SolveTimes& t, const StateGradientHook* hook) {
   Stopwatch clock;
-  const double norm = ocp.gradient(xs, us, grad);
+  const double norm = ocp.gradient(xs, us, grad, hook);
   t.derivatives_us += clock.us();
   return norm;
 }

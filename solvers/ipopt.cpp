@@ -43,6 +43,7 @@ class OcpNlp : public Ipopt::TNLP {
         nx_(ocp.nx()),
         nu_(ocp.nu()),
         block_(nx_ + nu_),
+        mc_(ocp.constraints().dim()),
         xs_(start.xs),
         us_(start.us),
         f_(N_, Vec::Zero(nx_)) {}
@@ -50,8 +51,8 @@ class OcpNlp : public Ipopt::TNLP {
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
     n = N_ * block_;
-    m = N_ * nx_;
-    nnz_jac_g = N_ * (nx_ * nu_ + nx_) + (N_ - 1) * nx_ * nx_;
+    m = N_ * (nx_ + mc_);
+    nnz_jac_g = N_ * (nx_ * nu_ + nx_) + (N_ - 1) * nx_ * nx_ + N_ * mc_ * nx_;
     // Dense lower triangles of every luu and lxx (the OCP promises no
     // structure inside a block) and the lux blocks of x_1..x_{N-1}.
     const Index tri_u = nu_ * (nu_ + 1) / 2, tri_x = nx_ * (nx_ + 1) / 2;
@@ -71,7 +72,9 @@ class OcpNlp : public Ipopt::TNLP {
       std::fill_n(x_l + xIndex(k + 1), nx_, -kNoBound);
       std::fill_n(x_u + xIndex(k + 1), nx_, kNoBound);
     }
-    std::fill_n(g_l, m, 0.0);
+    // The dynamics rows are equalities, the path constraints' g <= 0.
+    std::fill_n(g_l, N_ * nx_, 0.0);
+    std::fill_n(g_l + N_ * nx_, m - N_ * nx_, -kNoBound);
     std::fill_n(g_u, m, 0.0);
     return true;
   }
@@ -96,8 +99,14 @@ class OcpNlp : public Ipopt::TNLP {
   bool eval_g(Index, const Number* w, bool new_x, Index, Number* g) override {
     setPoint(w, new_x);
     if (!evaluate()) return false;
-    for (int k = 0; k < N_; ++k)
+    // ocp.step and ocp.terminalCost left ee_pos at x_1..x_N in the nodes.
+    const ConstraintSet& constraints = ocp_.constraints();
+    for (int k = 0; k < N_; ++k) {
       Eigen::Map<Vec>(g + k * nx_, nx_) = xs_[k + 1] - f_[k];
+      if (mc_ > 0)
+        constraints.calc(*ocp_.node(k + 1).dyn, xs_[k + 1],
+                         Eigen::Map<Vec>(g + pathRow(k + 1), mc_));
+    }
     return true;
   }
 
@@ -112,7 +121,8 @@ class OcpNlp : public Ipopt::TNLP {
   }
 
   // Row block k: -f_x at x_k (k >= 1), -f_u at u_k, the identity at x_{k+1};
-  // the structure and the values are written in the same order.
+  // then the path constraints' dg/dx at x_1..x_N (dense blocks); the
+  // structure and the values are written in the same order.
   bool eval_jac_g(Index, const Number* w, bool new_x, Index, Index, Index* rows, Index* cols,
                   Number* values) override {
     if (values == nullptr) {
@@ -132,6 +142,7 @@ class OcpNlp : public Ipopt::TNLP {
           cols[e] = xIndex(k + 1) + i;
         }
       }
+      for (int k = 1; k <= N_ && mc_ > 0; ++k) dense(pathRow(k), xIndex(k), mc_, nx_);
       return true;
     }
     setPoint(w, new_x);
@@ -147,6 +158,11 @@ class OcpNlp : public Ipopt::TNLP {
       v += nx_ * nu_;
       std::fill_n(v, nx_, 1.0);
       v += nx_;
+    }
+    for (int k = 1; k <= N_ && mc_ > 0; ++k) {
+      Eigen::Map<Mat> block(v, mc_, nx_);
+      ocp_.constraints().jacobian(*ocp_.node(k).dyn, xs_[k], block);
+      v += mc_ * nx_;
     }
     return true;
   }
@@ -231,6 +247,7 @@ class OcpNlp : public Ipopt::TNLP {
  private:
   Index uIndex(int k) const { return k * block_; }
   Index xIndex(int k) const { return (k - 1) * block_ + nu_; }  // k >= 1
+  Index pathRow(int k) const { return N_ * nx_ + (k - 1) * mc_; }  // node k >= 1's g
 
   void setPoint(const Number* w, bool new_x) {
     if (!new_x) return;
@@ -303,7 +320,7 @@ class OcpNlp : public Ipopt::TNLP {
   const bool gauss_newton_, torque_bounds_;
   BudgetTracker& tracker_;
   SolveResult& result_;
-  const int N_, nx_, nu_, block_;
+  const int N_, nx_, nu_, block_, mc_;
   std::vector<Vec> xs_, us_;  // the point; xs_[0] stays x0
   std::vector<Vec> f_;        // f(x_k, u_k) at the point
   double cost_ = 0;

@@ -3,16 +3,20 @@
 //
 //   variables   w = (u_0, x_1, u_1, x_2, ..., u_{N-1}, x_N); x_0 is the OCP's
 //               initial state, a constant, not a variable tied by a constraint
-//   constraints x_{k+1} - f(x_k, u_k) = 0,  k = 0..N-1
+//   constraints x_{k+1} - f(x_k, u_k) = 0,  k = 0..N-1, then
+//               g(x_k) <= 0, k = 1..N: the OCP's path constraints
+//               (problems/constraints/constraint_set.h)
 //   objective   J = sum_k dt l(x_k, u_k) + l_N(x_N)   (ocp.step, ocp.terminalCost)
 //   bounds      u_k within the motors' ctrlrange, with "torque_bounds"
 //
 // Gradients and constraint Jacobians are the OCP's exact first derivatives;
-// the Jacobian's sparsity is the identity and dense f_x, f_u blocks only.
+// the Jacobian's sparsity is the identity and dense f_x, f_u and dg/dx blocks
+// only.
 //
 // Hessian ("hessian"): "gauss-newton" (default) passes the OCP's
-// Gauss-Newton lxx, luu, lux and no constraint curvature; "limited-memory" is
-// Ipopt's L-BFGS on the Lagrangian. Gauss-Newton is not the Lagrangian's
+// Gauss-Newton lxx, luu, lux and no constraint curvature (neither the
+// dynamics' nor the path constraints', e.g. a half-space's through p_ee(q));
+// "limited-memory" is Ipopt's L-BFGS on the Lagrangian. Gauss-Newton is not the Lagrangian's
 // Hessian (it drops the curvature of the end-effector residual and of the
 // dynamics, weighted by the tracking error and the costates), so its local
 // rate is only linear; but the dropped terms are small here: on the paper OCP

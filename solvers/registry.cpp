@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "solvers/agd.h"
+#include "solvers/agd_al.h"
 #include "solvers/ddp.h"
 #include "solvers/gd.h"
 #include "solvers/ipopt.h"
@@ -17,6 +18,7 @@ using Factory = std::function<std::unique_ptr<Solver>()>;
 const std::vector<std::pair<std::string, Factory>>& factories() {
   static const std::vector<std::pair<std::string, Factory>> table = {
       {"agd", [] { return std::make_unique<AgdSolver>(); }},
+      {"agd-al", [] { return std::make_unique<AgdAlSolver>(); }},
       {"ddp", [] { return std::make_unique<DdpSolver>(); }},
       {"gd", [] { return std::make_unique<GdSolver>(); }},
       {"ipopt", [] { return std::make_unique<IpoptSolver>(); }},

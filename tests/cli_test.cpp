@@ -90,7 +90,9 @@ TEST_F(Cli, ListNamesEverySolverScenarioProviderAndModel) {
   std::string solvers = "solvers:";
   for (const auto& n : solverNames()) solvers += " " + n;
   EXPECT_NE(r.out.find(solvers + "\n"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("scenarios: circle disturbance\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("scenarios: circle disturbance circle-wall circle-joint-limit\n"),
+            std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("providers: analytic mujoco-fd\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("models: iiwa14 iiwa14_authors panda ur5e\n"), std::string::npos) << r.out;
 }

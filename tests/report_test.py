@@ -49,6 +49,20 @@ class Quality(unittest.TestCase):
                          "**poor** (diverged)")
 
 
+class Constraints(unittest.TestCase):
+    def test_each_family_of_each_run_gets_a_row_and_runs_without_none(self):
+        wall = {"max": 0.002, "integral": 0.0015, "fraction_above_1e-4": 0.25}
+        al, agd = run("agd-al", 70.0), run("agd", 65.0)
+        for m in (al, agd):
+            m["scenario"] = "circle-wall"
+        al["constraints"] = {"ee_half_spaces": wall}
+        agd["constraints"] = {"ee_half_spaces": dict(wall, max=0.03)}
+        text = report.constraint_table({"a": al, "b": agd}, "circle-wall")
+        self.assertIn("| agd | 8 it | ee_half_spaces | 0.03 | 0.0015 | 25.00 % |", text)
+        self.assertIn("| agd-al | 8 it | ee_half_spaces | 0.002 |", text)
+        self.assertIsNone(report.constraint_table({"c": run("agd", 60.0)}, "circle"))
+
+
 class IterationCost(unittest.TestCase):
     calibration = {"per_iteration_us": 8.0, "intercept_us": 5.0, "quantile": 0.99}
     ddp_calibration = {"per_iteration_us": 32.0, "intercept_us": 4.0, "quantile": 0.99}

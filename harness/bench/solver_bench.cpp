@@ -1,6 +1,8 @@
-// Per-solver microbenchmarks on the paper OCP (configs/circle.json): one
-// iteration of each solver, one rollout, the cost derivatives, Ipopt to
-// tolerance, and one plant step. Per-iteration benchmarks time a warm solve
+// Per-solver microbenchmarks on the paper OCP (configs/circle.json; agd-al on
+// configs/circle-wall.json, whose table binds in this problem, so that its
+// time per iteration includes the constraints'): one iteration of each
+// solver, one rollout, the cost derivatives, Ipopt to tolerance, and one
+// plant step. Per-iteration benchmarks time a warm solve
 // of kIterations from the same starting point and report the time per
 // iteration, with counters splitting it into derivatives, algebra and rollout;
 // one whose solve stops early (diverges) is reported as an error, not timed.
@@ -25,8 +27,8 @@ constexpr double kLookAhead_s = 0.2;
 // open-loop rollout that diverges for the first-order solvers, as the
 // authors' AGD does: the per-iteration cost could not be timed.
 struct PaperProblem {
-  explicit PaperProblem(int horizon)
-      : config(loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/circle.json",
+  explicit PaperProblem(int horizon, const std::string& config_file = "circle.json")
+      : config(loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/" + config_file,
                           {"ocp.horizon=" + std::to_string(horizon),
                            "ocp.dt_s=" + std::to_string(kLookAhead_s / horizon)})),
         problem(openLoopProblem(config)),
@@ -38,8 +40,11 @@ struct PaperProblem {
   Trajectory& guess;
 };
 
+// The solvers that see the OCP's constraints.
+bool constrained(const std::string& name) { return name == "agd-al"; }
+
 void iteration(benchmark::State& state, const std::string& name, int horizon) {
-  PaperProblem problem(horizon);
+  PaperProblem problem(horizon, constrained(name) ? "circle-wall.json" : "circle.json");
   auto solver = makeSolver(name);
   SolveTimes split;
   for (auto _ : state) {

@@ -1,0 +1,63 @@
+// What the constraint tests share: the constrained scenarios' configs, a
+// gradient hook of fixed weights, and a trajectory's violation.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "problems/ocp.h"
+
+namespace mpc::test {
+
+inline const std::string kWall = std::string(MPC_SOURCE_DIR) + "/configs/circle-wall.json";
+inline const std::string kJointLimit =
+    std::string(MPC_SOURCE_DIR) + "/configs/circle-joint-limit.json";
+
+// The constrained scenarios' open-loop problems (harness/open_loop.h). The
+// wall binds there; circle-joint-limit's A6 <= 1.0 rad does not (from rest
+// at q0 the 0.2 s horizon takes A6 only to 0.89 rad), so its open-loop test
+// tightens A6 to 0.85 rad, where the joint family binds.
+struct ConstrainedProblem {
+  const char* name;
+  std::string config;
+  std::vector<std::string> overrides;
+};
+inline std::vector<ConstrainedProblem> constrainedProblems() {
+  return {{"wall", kWall, {}},
+          {"joint_limit",
+           kJointLimit,
+           {"constraints.joint_position.upper_rad=[2.96706,2.0944,2.96706,2.0944,2.96706,0.85,"
+            "3.05433]"}}};
+}
+
+// Adds (dg/dx_k)^T w_k: Ocp::gradient then differentiates J + sum_k w_k . g(x_k).
+class FixedWeights : public StateGradientHook {
+ public:
+  FixedWeights(const ConstraintSet& set, std::vector<Vec> w) : set_(set), w_(std::move(w)) {}
+  void addStateGradient(int k, const DynamicsData& d, const VecRef& x, Vec& lx) const override {
+    set_.addJacobianTransposeTimes(d, x, w_[k], lx);
+  }
+
+ private:
+  const ConstraintSet& set_;
+  std::vector<Vec> w_;
+};
+
+// g(x_k) of nodes 0..N of us's rollout (node 0's is the fixed state's).
+inline std::vector<Vec> constraintValues(Ocp& ocp, const std::vector<Vec>& us) {
+  std::vector<Vec> xs(ocp.horizon() + 1);
+  ocp.rollout(us, xs);
+  std::vector<Vec> g(ocp.horizon() + 1, Vec(ocp.constraints().dim()));
+  for (int k = 0; k <= ocp.horizon(); ++k) ocp.constraints().calc(*ocp.node(k).dyn, xs[k], g[k]);
+  return g;
+}
+
+// max(0, g) over the rows of nodes 1..N of us's rollout.
+inline double maxViolation(Ocp& ocp, const std::vector<Vec>& us) {
+  const std::vector<Vec> g = constraintValues(ocp, us);
+  double worst = 0;
+  for (int k = 1; k <= ocp.horizon(); ++k) worst = std::max(worst, g[k].maxCoeff());
+  return worst;
+}
+
+}  // namespace mpc::test

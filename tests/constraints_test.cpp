@@ -1,0 +1,160 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "problems/constraints/constraint_set.h"
+#include "problems/constraints/state_bounds.h"
+#include "problems/ocp.h"
+#include "tests/constraint_support.h"
+#include "tests/support.h"
+
+namespace mpc {
+namespace {
+
+// Every family at once: joint ranges at 80 % of the model's, KUKA's speeds,
+// a table, a wall and a slanted plane.
+ConstraintSettings allFamilies(const ArmModel& arm) {
+  ConstraintSettings s;
+  s.joint_upper_rad =
+      0.8 * Eigen::Map<const Eigen::Matrix<double, 2, 7>>(arm.mj()->jnt_range).row(1).transpose();
+  s.joint_lower_rad = -s.joint_upper_rad;
+  s.joint_velocity_rad_s = kukaIiwa14VelocityLimits();
+  s.ee_half_spaces = {{Eigen::Vector3d(0, 0, -1), -0.2},
+                      {Eigen::Vector3d(0, 1, 0), 0.1},
+                      {Eigen::Vector3d(0.6, 0.8, 0), 0.5}};
+  return s;
+}
+
+Vec valuesAt(const ConstraintSet& set, const DynamicsProvider& p, DynamicsData& d, const Vec& x) {
+  p.kinematics(d, x.head(p.nv()), false);
+  Vec g(set.dim());
+  set.calc(d, x, g);
+  return g;
+}
+
+TEST(Constraints, FamiliesStackTheirRowsInOrder) {
+  const ConstraintSet set(allFamilies(*test::arm()), 7);
+  ASSERT_EQ(set.families().size(), 3u);
+  EXPECT_STREQ(set.families()[0].residual->name(), "joint_position");
+  EXPECT_STREQ(set.families()[1].residual->name(), "joint_velocity");
+  EXPECT_STREQ(set.families()[2].residual->name(), "ee_half_spaces");
+  EXPECT_EQ(set.families()[1].row, 14);
+  EXPECT_EQ(set.families()[2].row, 28);
+  EXPECT_EQ(set.dim(), 31);
+  EXPECT_TRUE(ConstraintSet(ConstraintSettings{}, 7).empty());
+}
+
+// The values mean what configs/README.md says: at the paper's q0 the contact
+// point is at z = 0.2228 m, 2.28 cm above a table at z = 0.2; a joint at its
+// upper bound or a speed at its limit reads 0, inside reads < 0.
+TEST(Constraints, ValuesAreSignedDistancesToTheBounds) {
+  auto provider = makeDynamicsProvider("analytic", test::arm());
+  const ConstraintSettings s = allFamilies(*test::arm());
+  const ConstraintSet set(s, 7);
+  auto d = provider->createData();
+  Vec x = Vec::Zero(14);
+  x.head(7) = paperInitialConfiguration();
+  x[0] = s.joint_upper_rad[0];         // joint 0 at its upper bound
+  x[7 + 3] = -75 * M_PI / 180 - 0.01;  // joint 3 0.01 rad/s beyond its speed limit
+  const Vec g = valuesAt(set, *provider, *d, x);
+  EXPECT_NEAR(g[0], 0, 1e-12);
+  // Its lower bound is the whole range away.
+  EXPECT_NEAR(g[7], s.joint_lower_rad[0] - s.joint_upper_rad[0], 1e-12);
+  EXPECT_NEAR(g[14 + 7 + 3], 0.01, 1e-12);
+  EXPECT_LT(g.segment(14, 7).maxCoeff(), 0);
+  x[0] = 0;
+  const Vec at_q0 = valuesAt(set, *provider, *d, x);
+  EXPECT_NEAR(at_q0[28], 0.2 - 0.2228, 1e-4);
+  EXPECT_NEAR(violation(g, 14, 14), 0.01, 1e-12);
+  EXPECT_EQ(violation(at_q0, 0, 14), 0.0);
+}
+
+TEST(Constraints, JacobiansMatchCentralDifferences) {
+  auto provider = makeDynamicsProvider("analytic", test::arm());
+  const ConstraintSet set(allFamilies(*test::arm()), 7);
+  auto d = provider->createData();
+  std::mt19937 rng(3);
+  const double h = 1e-6;
+  for (int trial = 0; trial < 5; ++trial) {
+    const Vec x = test::randomState(rng, *test::arm());
+    Mat fd(set.dim(), 14);
+    for (int j = 0; j < 14; ++j) {
+      Vec plus = x, minus = x;
+      plus[j] += h;
+      minus[j] -= h;
+      fd.col(j) =
+          (valuesAt(set, *provider, *d, plus) - valuesAt(set, *provider, *d, minus)) / (2 * h);
+    }
+    provider->kinematics(*d, x.head(7), true);
+    Mat gx(set.dim(), 14);
+    set.jacobian(*d, x, gx);
+    EXPECT_LT(test::relativeError(gx, fd), 1e-7) << "trial " << trial;
+    // The transposed product the adjoint pass uses is the same Jacobian's.
+    const Vec w = Vec::Random(set.dim());
+    Vec lx = Vec::Ones(14);
+    set.addJacobianTransposeTimes(*d, x, w, lx);
+    EXPECT_LT((lx - Vec::Ones(14) - gx.transpose() * w).norm(), 1e-12);
+  }
+}
+
+TEST(Constraints, BadSettingsNameTheFamily) {
+  auto message = [](const ConstraintSettings& s) {
+    try {
+      ConstraintSet set(s, 7);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  ConstraintSettings s = allFamilies(*test::arm());
+  s.ee_half_spaces[1].normal = Eigen::Vector3d(0, 2, 0);
+  EXPECT_EQ(message(s).rfind("constraints.ee_half_spaces[1]", 0), 0u) << message(s);
+  s = allFamilies(*test::arm());
+  s.joint_lower_rad[2] = 3;
+  EXPECT_EQ(message(s).rfind("constraints.joint_position", 0), 0u) << message(s);
+  s = allFamilies(*test::arm());
+  s.joint_velocity_rad_s[6] = 0;
+  EXPECT_EQ(message(s).rfind("constraints.joint_velocity", 0), 0u) << message(s);
+  s.joint_velocity_rad_s = Vec::Ones(6);
+  EXPECT_EQ(message(s).rfind("constraints.joint_velocity", 0), 0u) << message(s);
+}
+
+double weightedCost(Ocp& ocp, const std::vector<Vec>& us, const std::vector<Vec>& w) {
+  std::vector<Vec> xs(ocp.horizon() + 1);
+  const double cost = ocp.rollout(us, xs);
+  const std::vector<Vec> g = test::constraintValues(ocp, us);
+  double penalty = 0;
+  for (int k = 1; k <= ocp.horizon(); ++k) penalty += w[k].dot(g[k]);
+  return cost + penalty;
+}
+
+TEST(Constraints, OcpGradientHookAddsTheConstraintsGradient) {
+  OcpSettings settings;
+  settings.constraints = allFamilies(*test::arm());
+  Ocp ocp(makeDynamicsProvider("analytic", test::arm()), settings);
+  for (int k = 0; k <= ocp.horizon(); ++k) ocp.setTarget(k, test::circleTarget(2.0 + k * ocp.dt()));
+  Trajectory t = test::gravityGuess(ocp);
+  std::mt19937 rng(5);
+  for (Vec& u : t.us) u += 0.05 * test::randomTorque(rng, *test::arm());
+  std::vector<Vec> w(ocp.horizon() + 1);
+  for (Vec& v : w) v = Vec::Random(ocp.constraints().dim());
+  const test::FixedWeights hook(ocp.constraints(), w);
+  ocp.rollout(t.us, t.xs);
+  std::vector<Vec> grad(ocp.horizon(), Vec(7));
+  ocp.gradient(t.xs, t.us, grad, &hook);
+  const double h = 1e-6;
+  double worst = 0, scale = 0;
+  for (int k = 0; k < ocp.horizon(); ++k)
+    for (int i = 0; i < 7; ++i) {
+      std::vector<Vec> plus = t.us, minus = t.us;
+      plus[k][i] += h;
+      minus[k][i] -= h;
+      const double fd = (weightedCost(ocp, plus, w) - weightedCost(ocp, minus, w)) / (2 * h);
+      worst = std::max(worst, std::abs(fd - grad[k][i]));
+      scale = std::max(scale, std::abs(fd));
+    }
+  EXPECT_LT(worst, 1e-6 * scale) << "scale " << scale;
+}
+
+}  // namespace
+}  // namespace mpc
