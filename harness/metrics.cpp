@@ -151,6 +151,24 @@ nlohmann::json violationMetrics(const std::vector<double>& violation, double dt_
                                           : static_cast<double>(violating) / violation.size())}};
 }
 
+nlohmann::json constraintMetrics(const Config& config, const ConstraintSet& constraints,
+                                 const std::vector<double>& violations, double dt) {
+  const size_t families = constraints.families().size();
+  const size_t cycles = families == 0 ? 0 : violations.size() / families;
+  const double score_to_s = std::min(config.task.score_to_s, config.duration_s);
+  const size_t from = std::min(cycleAt(config.task.score_from_s, dt), cycles);
+  const size_t to = std::min(cycleAt(score_to_s, dt), cycles);
+  nlohmann::json out = nlohmann::json::object();
+  std::vector<double> scored;
+  for (size_t f = 0; f < families; ++f) {
+    scored.clear();
+    for (size_t i = from; i < to; ++i) scored.push_back(violations[i * families + f]);
+    const char* name = constraints.families()[f].residual->name();
+    out[name] = violationMetrics(scored, dt);
+  }
+  return out;
+}
+
 nlohmann::json cycleMetrics(const Config& config, const std::vector<CycleRecord>& cycles,
                             const std::vector<CycleRecord>& reference, double dt) {
   const double score_to_s = std::min(config.task.score_to_s, config.duration_s);

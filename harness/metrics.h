@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "harness/config.h"
@@ -44,6 +45,12 @@ double percentile(const std::vector<double>& sorted, double p);
 // scored_window_s, scored_cycles, constraints.<family> (violationMetrics)
 // for the constraint families the OCP has, and, for runs with pushes, pushes: each
 // push's response measured against `reference`, the same run without pushes.
+// violationMetrics of every family of the run over the scored window, keyed
+// by name (each in its unit: m, rad, rad/s): violations holds each cycle's
+// families in the set's order.
+nlohmann::json constraintMetrics(const Config& config, const ConstraintSet& constraints,
+                                 const std::vector<double>& violations, double plant_dt_s);
+
 nlohmann::json cycleMetrics(const Config& config, const std::vector<CycleRecord>& cycles,
                             const std::vector<CycleRecord>& reference, double plant_dt_s);
 

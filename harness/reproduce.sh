@@ -64,6 +64,8 @@ plot convergence.py "$runs/solve-n5.json" "$runs/solve-n20.json" --out "$figs/co
 plot solver_bars.py "$runs"/circle-*.json --scenario circle --out "$figs/solver_bars"
 plot constraints.py "$runs"/circle-torque-limited-*.json --out "$figs/constraints_torque"
 plot robots_tasks.py "$runs"/robots-*.json --out "$figs/robots_tasks"
+plot constraints_paths.py "$runs"/circle-wall-*.json "$runs"/circle-joint-limit-*.json \
+  --out "$figs/constraints_paths"
 
 # Videos (`mpcbench render`, both at once on two cores): the disturbance
 # scenario AGD | DDP and the circle; then a strip of the side-by-side frames

@@ -75,6 +75,7 @@ Ocp::Ocp(std::shared_ptr<const DynamicsProvider> dynamics, OcpSettings settings)
       settings_(resolved(std::move(settings), dynamics_->nv())),
       nv_(dynamics_->nv()),
       costs_(settings_.weights, settings_.x_ref, nv_),
+      constraints_(settings_.constraints, nv_),
       scratch_(dynamics_->createData(), costs_.createData(false), 2 * nv_, nv_),
       lambda_(2 * nv_),
       lambda_next_(2 * nv_) {
@@ -225,8 +226,8 @@ void Ocp::gradient(std::vector<Vec>& grad) {
   }
 }
 
-double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us,
-                     std::vector<Vec>& grad) {
+double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std::vector<Vec>& grad,
+                     const StateGradientHook* hook) {
   const int N = horizon();
   derivatives_current_ = false;
   NodeData& last = nodes_[N];
@@ -234,6 +235,7 @@ double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us,
   const VecRef no_u = xs[N].head(0);
   clearGradient(last);
   costs_.addGradient(last.costs, {xs[N], no_u, *last.dyn}, 1.0, last, TermSet::All);
+  if (hook) hook->addStateGradient(N, *last.dyn, xs[N], last.lx);
   lambda_next_ = last.lx;
   double squared = 0;
   for (int k = N - 1; k >= 0; --k) {
@@ -248,6 +250,7 @@ double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us,
     dynamics_->vjp(*n.dyn, x, u, dt(), lambda_next_, n.lg, lambda_, grad[k]);
     costs_.addGradient(n.costs, p, dt(), n, TermSet::SiteJacobiansOnly);
     n.lu += n.lg;
+    if (hook && k > 0) hook->addStateGradient(k, *n.dyn, x, n.lx);
     grad[k] += n.lu;
     lambda_ += n.lx;
     lambda_.swap(lambda_next_);

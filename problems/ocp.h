@@ -14,6 +14,11 @@
 // node (setWeight), and a weight of 0 switches a term off at that node.
 // Solvers see it through rollout, step, calcDiff and the adjoint gradients,
 // and read each node's derivatives in node(k).
+// Inequality constraints g(x_k) <= 0 on nodes 1..N ride along as constraints()
+// (problems/constraints/): the OCP's cost ignores them; the solvers that
+// handle them (agd-al, ipopt) read them, with the adjoint gradient's hook for
+// a penalty's gradient. Control bounds are controlBounds() (ddp-box, agd's
+// projection, ipopt).
 #pragma once
 
 #include <memory>
@@ -22,6 +27,7 @@
 
 #include <Eigen/Geometry>
 
+#include "problems/constraints/constraint_set.h"
 #include "problems/control_bounds.h"
 #include "problems/costs/cost_sum.h"
 #include "problems/dynamics.h"
@@ -34,6 +40,7 @@ struct OcpSettings {
   CostWeights weights;
   Vec x_ref;  // empty: (paper q0, 0)
   ControlBounds control_bounds;  // empty: unbounded controls
+  ConstraintSettings constraints;  // every family off by default
   // Every node's orientation reference (world from site, normalised);
   // unset: the site's orientation at x_ref's configuration.
   std::optional<Eigen::Quaterniond> ee_orientation_ref;
@@ -56,6 +63,17 @@ struct NodeData : CostDerivatives {
   std::vector<CostData> costs;        // by CostTerm
 };
 
+// What a solver adds to the states' cost gradients lx of nodes 1..N before
+// the adjoint pass propagates them (an augmented Lagrangian's penalty, whose
+// gradient is (dg/dx)^T w). d holds ee_pos and ee_jac at x's q.
+class StateGradientHook {
+ public:
+  virtual void addStateGradient(int k, const DynamicsData& d, const VecRef& x, Vec& lx) const = 0;
+
+ protected:
+  ~StateGradientHook() = default;
+};
+
 class Ocp {
  public:
   // Throws std::invalid_argument naming the setting on a bad horizon, dt, weight size
@@ -71,6 +89,8 @@ class Ocp {
   const DynamicsProvider& dynamics() const { return *dynamics_; }
   // lower <= u_k <= upper on every running node, or empty (enabled() false).
   const ControlBounds& controlBounds() const { return settings_.control_bounds; }
+  // g(x_k) <= 0 on nodes 1..N, built from settings().constraints.
+  const ConstraintSet& constraints() const { return constraints_; }
 
   // Throws std::invalid_argument on a wrong size or a non-finite entry.
   void setInitialState(const VecRef& x0);
@@ -113,8 +133,10 @@ class Ocp {
   // and a node's dynamics values are reused when its data holds them at
   // (xs[k], us[k]), as after rollout(us, xs). Returns |dJ/dU|. It leaves in
   // the nodes lu and an lx without the -dg/dq^T lg term, so gradient(grad)
-  // needs a new calcDiff after it.
-  double gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std::vector<Vec>& grad);
+  // needs a new calcDiff after it. With a hook, the gradient is that of J
+  // plus whatever the hook adds to the nodes' lx.
+  double gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std::vector<Vec>& grad,
+                  const StateGradientHook* hook = nullptr);
   const NodeData& node(int k) const { return nodes_[k]; }
   // Node k's cost derivatives alone, from the kinematics and gravity terms the
   // last calcDiff left in node(k).dyn (calcDiff's cost part, for benchmarks);
@@ -141,6 +163,7 @@ class Ocp {
   OcpSettings settings_;
   int nv_;
   CostSum costs_;
+  ConstraintSet constraints_;
   Vec x0_;
   std::vector<NodeData> nodes_;  // N running nodes and the terminal node
   NodeData scratch_;             // for runningTerms and gravity

@@ -37,6 +37,11 @@ void AgdSolver::reset() {
 }
 
 const SolveResult& AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
+  return solve(ocp, t, budget, nullptr);
+}
+
+const SolveResult& AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget,
+                                    AgdAugmentation* augmentation) {
   SolveResult& result = result_;
   BudgetTracker tracker(budget, result);
   if (s_.reset_moments || static_cast<int>(m_.size()) != ocp.horizon()) reset();
@@ -47,12 +52,22 @@ const SolveResult& AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
   const ControlBounds& bounds = s_.project_controls ? ocp.controlBounds() : unbounded();
   for (Vec& u : t.us) clampToBounds(bounds, u);
 
-  double cost = timedRollout(ocp, t.us, t.xs, result.times);
+  // The augmentation's constraint values count as part of the rollout.
+  const auto rollout = [&] {
+    const double cost = timedRollout(ocp, t.us, t.xs, result.times);
+    if (augmentation && std::isfinite(cost)) {
+      Stopwatch clock;
+      augmentation->rolledOut(ocp, t.xs);
+      result.times.rollout_us += clock.us();
+    }
+    return cost;
+  };
+  double cost = rollout();
   result.initial_cost = cost;
   double grad_norm = std::numeric_limits<double>::quiet_NaN();
   if (!std::isfinite(cost)) tracker.diverged();
   for (int k = 0; tracker.mayStart(); ++k) {
-    grad_norm = timedGradient(ocp, t.xs, t.us, grad_, result.times);
+    grad_norm = timedGradient(ocp, t.xs, t.us, grad_, result.times, augmentation);
     if (bounds.enabled()) grad_norm = projectedGradientNorm(bounds, t.us, grad_);
     if (tracker.converged(grad_norm)) break;
     Stopwatch clock;
@@ -67,15 +82,16 @@ const SolveResult& AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
       clampToBounds(bounds, t.us[n]);
     }
     result.times.algebra_us += clock.us();
-    const double trial = timedRollout(ocp, t.us, t.xs, result.times);
+    const double trial = rollout();
     if (!std::isfinite(trial)) {
       t.us.swap(previous_us_);
-      cost = timedRollout(ocp, t.us, t.xs, result.times);
+      cost = rollout();
       tracker.diverged();
       break;
     }
     cost = trial;
     tracker.record(cost, grad_norm);
+    if (augmentation) augmentation->iterationDone(k);
   }
   tracker.finish(cost, grad_norm);
   return result;

@@ -1,7 +1,9 @@
 // Per-solver microbenchmarks on the paper OCP (configs/circle.json; ddp-box on
-// configs/circle-torque-limited.json): one
-// iteration of each solver, one rollout, the cost derivatives, Ipopt to
-// tolerance, and one plant step. Per-iteration benchmarks time a warm solve
+// configs/circle-torque-limited.json and agd-al on configs/circle-wall.json,
+// whose bounds and table bind in this problem, so that their time per
+// iteration includes the constraints'): one iteration of each solver, one
+// rollout, the cost derivatives, Ipopt to tolerance, and one plant step.
+// Per-iteration benchmarks time a warm solve
 // of kIterations from the same starting point and report the time per
 // iteration, with counters splitting it into derivatives, algebra and rollout;
 // one whose solve stops early (diverges) is reported as an error, not timed.
@@ -39,10 +41,17 @@ struct PaperProblem {
   Trajectory& guess;
 };
 
-// ddp-box times its box QP on the torque-limited circle, whose bounds bind
-// there; without them its iteration is ddp's.
+// The constrained solvers time their problems where the constraints bind:
+// ddp-box's box QP on the torque-limited circle, agd-al's penalty at the
+// table; without them their iterations are ddp's and agd's.
+const char* problemFor(const std::string& name) {
+  if (name == "ddp-box") return "circle-torque-limited.json";
+  if (name == "agd-al") return "circle-wall.json";
+  return "circle.json";
+}
+
 void iteration(benchmark::State& state, const std::string& name, int horizon) {
-  PaperProblem problem(horizon, name == "ddp-box" ? "circle-torque-limited.json" : "circle.json");
+  PaperProblem problem(horizon, problemFor(name));
   auto solver = makeSolver(name);
   SolveTimes split;
   for (auto _ : state) {
