@@ -244,7 +244,7 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
   const ConstraintSet& constraints = ocp.constraints();
   const auto plant_state = c.dynamics->createData();
   Vec g(constraints.dim());
-  sim.violations.reserve(cycles * constraints.families().size());
+  if (request.keep_records) sim.violations.reserve(cycles * constraints.families().size());
   size_t next_sample = 0;
   Progress progress(request.progress, request.label, c.duration_s);
 
@@ -311,11 +311,12 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
     if (request.keep_records) {
       sim.torques_nm.insert(sim.torques_nm.end(), applied.data(), applied.data() + nv);
       sim.positions_rad.insert(sim.positions_rad.end(), x.data(), x.data() + nv);
-    if (!constraints.empty()) {
-      plant_state->ee_pos = r.ee_m;
-      constraints.calc(*plant_state, x, g);
-      for (const ConstraintSet::Family& f : constraints.families())
-        sim.violations.push_back(violation(g, f.row, f.residual->dim()));
+      if (!constraints.empty()) {
+        plant_state->ee_pos = r.ee_m;
+        constraints.calc(*plant_state, x, g);
+        for (const ConstraintSet::Family& f : constraints.families())
+          sim.violations.push_back(violation(g, f.row, f.residual->dim()));
+      }
     }
 
     mju_copy(d->ctrl, applied.data(), nv);

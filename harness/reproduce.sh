@@ -12,7 +12,9 @@
 # prints the new run's headline metrics against the committed reference copy,
 # results/reference/.
 # A failed job stops the run (exit 1) and is named with the tail of its log.
-# REPRODUCE_JOBS=FILE runs another job file (e.g. a subset) instead.
+# REPRODUCE_JOBS=FILE runs another job file (e.g. a subset) instead;
+# REPRODUCE_JOBS_ONLY=1 stops after the jobs (no figures, videos or report:
+# for a subset, or to draw them elsewhere from the runs).
 #
 # To refresh the reference after a full successful run (metrics, solve studies
 # gzipped, the report, the PNGs, the videos and the robustness tables; no CSV,
@@ -53,6 +55,7 @@ if ! echo "$jobs" |
   exit 1
 fi
 echo "reproduce: jobs finished in $((SECONDS - start)) s"
+[[ ${REPRODUCE_JOBS_ONLY:-0} == 1 ]] && exit 0
 
 plot() { "$python" "plots/$1" "${@:2}"; }
 plot path_under_pushes.py agd="$runs/disturbance-agd.csv" ddp="$runs/disturbance-ddp.csv" \

@@ -1,6 +1,7 @@
 #include "harness/scenario.h"
 
 #include <algorithm>
+#include <optional>
 
 namespace mpc {
 
@@ -12,6 +13,15 @@ const double kTimeTolerance_s = 1e-9;
 // The task at cycle or node time t after its start.
 Eigen::Vector3d followed(const TaskConfig& task, double t) {
   return task.motion->position(t - task.start_s);
+}
+
+// Node k's target time: its own (per_node), or, in the tracking phase of the
+// authors' schedule, the cycle's plus k dt with the terminal node at N-1's;
+// nullopt in the authors' reaching phase (every node at the start point).
+std::optional<double> nodeTime(const Ocp& ocp, const TaskConfig& task, double t, int k) {
+  if (task.schedule == Schedule::PerNode) return t + k * ocp.dt();
+  if (!trackingPhase(task, t)) return std::nullopt;
+  return t + std::min(k, ocp.horizon() - 1) * ocp.dt();
 }
 }  // namespace
 
@@ -31,16 +41,15 @@ void setNodeTargets(Ocp& ocp, const TaskConfig& task, double t) {
     return tracking ? w.ee_tracking_terminal : *w.ee_reaching_terminal;
   };
   for (int k = 0; k <= N; ++k) {
-    if (task.schedule == Schedule::PerNode) {
-      const double t_k = t + k * ocp.dt();
-      ocp.setTarget(k, targetAt(task, t_k));
-      ocp.setTrackingWeight(k, weight(k, trackingPhase(task, t_k)));
-      continue;
-    }
-    const bool tracking = trackingPhase(task, t);
-    ocp.setTarget(k, tracking ? followed(task, t + std::min(k, N - 1) * ocp.dt())
-                              : task.motion->position(0));
+    const std::optional<double> t_k = nodeTime(ocp, task, t, k);
+    const bool tracking = t_k && trackingPhase(task, *t_k);
+    ocp.setTarget(k, t_k ? targetAt(task, *t_k) : task.motion->position(0));
     ocp.setTrackingWeight(k, weight(k, tracking));
+    // A task with orientations (a trajectory file with quaternions) gives the
+    // orientation term its references, on the same clock as the positions.
+    if (task.motion->hasOrientation())
+      ocp.setOrientationTarget(
+          k, task.motion->orientation(tracking ? *t_k - task.start_s : 0.0));
   }
 }
 

@@ -100,7 +100,8 @@ def section(runs, figures_dir):
             f"{one['config']['duration_s']:g} s runs scored from {window[0]:g} to {window[1]:g} s "
             "(the task starts at 2 s): tracking rms and the mean running cost at the paper's "
             "counts, and the counts that equal compute calibrated for a 1000 us cycle with those "
-            "runs' rms. The trajectory file's orientations are not tracked (position only). "
+            "runs' rms. The trajectory file's orientations are tracked by the orientation term "
+            "(ocp.weights.ee_orientation 1 in those jobs). "
             "Status other than ok is given in brackets.",
             table(cells)] + (
                 ["![robots and tasks](figures/robots_tasks.png)"]

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "harness/config.h"
 #include "harness/scenario.h"
 #include "harness/tasks/circle.h"
 #include "support.h"
@@ -82,6 +83,29 @@ TEST(Scenario, PerNodeScheduleGivesEachNodeThePhaseOfItsOwnTime) {
     EXPECT_LT((ocp.target(k) - circle(1.9 + k * 0.04)).norm(), 1e-12) << "node " << k;
   EXPECT_EQ(ocp.trackingWeight(4), 30.0);
   EXPECT_EQ(ocp.trackingWeight(5), 31.0);  // the terminal node at t + N dt, its own weight
+}
+
+// A trajectory file with quaternions gives every node its orientation
+// reference on the positions' clock: the start's before the task starts, the
+// node's time after it, the terminal node at running node N-1's.
+TEST(Scenario, TrajectoryOrientationsBecomeTheNodesOrientationReferences) {
+  const Config c = loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/panda.json",
+                              {"task.type=trajectory", "task.file=trajectories/panda_eight.csv",
+                               "ocp.weights.ee_orientation=1"});
+  ASSERT_TRUE(c.task.motion->hasOrientation());
+  Ocp ocp(c.dynamics, c.ocp);
+  const int N = ocp.horizon();
+  auto expectReference = [&](int k, const Eigen::Quaterniond& q) {
+    EXPECT_LT(ocp.orientationTarget(k).angularDistance(q), 1e-12) << "node " << k;
+  };
+  setNodeTargets(ocp, c.task, 1.5);
+  for (int k = 0; k <= N; ++k) expectReference(k, c.task.motion->orientation(0));
+  const double t = 3.2;
+  setNodeTargets(ocp, c.task, t);
+  for (int k = 0; k <= N; ++k)
+    expectReference(k, c.task.motion->orientation(t + std::min(k, N - 1) * ocp.dt() -
+                                                  c.task.start_s));
+  EXPECT_GT(ocp.orientationTarget(0).angularDistance(ocp.orientationTarget(N - 1)), 1e-3);
 }
 
 TEST(Scenario, RunningTrackingWeightFollowsTheCyclesPhase) {
