@@ -535,12 +535,13 @@ def write_report(outdir):
                   "per-solve overhead; in brackets the whole solve time over the iterations, "
                   "overhead included.",
                   scenario_table(runs, scenario)]
-        constraints = constraint_table(runs, scenario)
-        if constraints:
+        violations = constraint_table(runs, scenario)
+        if violations:
             parts += ["Constraint violation v = max(0, max_i g_i) at the plant's state, per family, "
                       "over the scored window (m for `ee_half_spaces`, rad for `joint_position`, "
-                      "rad/s for `joint_velocity`); only `agd-al` and `ipopt` see the constraints.",
-                      constraints]
+                      "rad/s for `joint_velocity`); of these solvers only `agd-al` and `ipopt` "
+                      "see these families.",
+                      violations]
         if scenario == "disturbance":
             parts += ["Per push: peak deviation from the same run without pushes, and the time "
                       "from the push's end until the deviation stays below its threshold.",
