@@ -17,8 +17,8 @@
 # for a subset, or to draw them elsewhere from the runs).
 #
 # To refresh the reference after a full successful run (metrics, solve studies
-# gzipped, the report, the PNGs, the videos and the robustness tables; no CSV,
-# no PDF):
+# gzipped, the report, the PNGs, the videos, the robustness and frontier
+# tables; no CSV, no PDF):
 #   rm -rf results/reference && mkdir -p results/reference/runs results/reference/figures
 #   cp results/latest/REPORT.md results/reference/
 #   cp results/latest/figures/*.png results/reference/figures/
@@ -28,6 +28,10 @@
 #   for d in results/latest/robustness/*/; do   # when `make robustness` made them
 #     mkdir -p results/reference/robustness/$(basename "$d")
 #     cp "$d"sweep.{csv,json} results/reference/robustness/$(basename "$d")/; done
+#   for d in rate reference solvers; do   # when `make frontier` made them
+#     mkdir -p results/reference/frontier/$d; cp results/latest/frontier/$d/sweep.{csv,json} results/reference/frontier/$d/; done
+#   mkdir -p results/reference/frontier/tune; cp results/latest/frontier/tune/tuning.json results/reference/frontier/tune/
+#   cp results/latest/frontier/FRONTIER.md results/reference/frontier/
 #   for f in results/latest/runs/solve-*.json; do gzip -9 -n -c "$f" > results/reference/runs/$(basename "$f").gz; done
 set -euo pipefail
 
