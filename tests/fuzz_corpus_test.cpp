@@ -37,6 +37,7 @@ std::string contents(const fs::path& path) {
 const std::pair<const char*, void (*)(std::string_view)> kTargets[] = {
     {"config", fuzz::loadConfigBytes},
     {"model", fuzz::loadModelBytes},
+    {"trajectory", fuzz::loadTrajectoryBytes},
 };
 
 TEST(FuzzCorpus, EveryLibFuzzerInputLoadsOrIsAnErrorNamingTheFile) {

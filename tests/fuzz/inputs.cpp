@@ -2,6 +2,7 @@
 
 #include <stdlib.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "harness/config.h"
+#include "harness/tasks/trajectory.h"
 #include "problems/model.h"
 
 namespace mpc::fuzz {
@@ -90,6 +92,26 @@ void loadModelBytes(std::string_view bytes) {
     if (!startsWith(e.what(), "model file " + path + ": "))
       throw std::logic_error(std::string("a model error that does not name the file: ") +
                              e.what());
+  }
+}
+
+void loadTrajectoryBytes(std::string_view bytes) {
+  const std::string path = writeScratch("trajectory.csv", bytes);
+  TrajectoryFile file;
+  try {
+    file = readTrajectoryFile(path);
+  } catch (const std::invalid_argument& e) {
+    if (!startsWith(e.what(), path + ": "))
+      throw std::logic_error(std::string("an error that does not name the file: ") + e.what());
+    return;
+  }
+  const TrajectoryTask task(path, file);
+  const double end = file.samples.back().t_s;
+  for (double s : {-1.0, 0.0, 0.5 * end, end, end + 1}) {
+    if (!task.position(s).allFinite())
+      throw std::logic_error("a trajectory that read gave a non-finite position");
+    if (!(std::abs(task.orientation(s).norm() - 1) < 1e-9))
+      throw std::logic_error("a trajectory that read gave a quaternion that is not unit");
   }
 }
 

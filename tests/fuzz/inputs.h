@@ -21,4 +21,10 @@ void loadConfigBytes(std::string_view bytes);
 // file, never as another exception or an abort.
 void loadModelBytes(std::string_view bytes);
 
+// A trajectory CSV (task.type trajectory) written to a file, read and
+// interpolated: a bad file must come back as a std::invalid_argument naming
+// the file, and a file that reads must give finite targets, unit quaternions,
+// at and between its samples; anything else throws std::logic_error.
+void loadTrajectoryBytes(std::string_view bytes);
+
 }  // namespace mpc::fuzz
