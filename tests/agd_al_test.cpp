@@ -49,11 +49,14 @@ class AgdAlOpenLoop : public testing::TestWithParam<test::ConstrainedProblem> {}
 // The scenario's open-loop problem: Ipopt's converged constrained optimum is
 // the reference, and the constraint binds there (the unconstrained optimum
 // violates it). ADAM's constant step keeps its iterate oscillating (the cost
-// by a few %), so agd-al runs a step schedule: 2000 iterations at agd's
-// alpha = 0.1, then 500 at 0.02 and 500 at 0.005 (parameters changed
+// by a few %), so agd-al runs a step schedule: 8000 iterations at agd's
+// alpha = 0.1, then 2000 at 0.02 and 2000 at 0.005 (parameters changed
 // between solves carry the moments and multipliers on), with penalty_max =
 // 100 (at the default 1e6 the penalty grows to its cap on these
 // oscillations and the wall's problem ends 6 % above the optimum, measured).
+// A quarter of this schedule (3000 iterations) reaches the wall's optimum
+// within 1 % but leaves the joint limit's 1.9 % above it, feasible: at mu =
+// 100 on a row in rad ADAM needs the longer schedule (0.15 %, measured).
 TEST_P(AgdAlOpenLoop, ReachesIpoptsConstrainedOptimum) {
   const Config c = loadConfig(GetParam().config, GetParam().overrides);
   OpenLoopProblem p = openLoopProblem(c);
@@ -72,23 +75,21 @@ TEST_P(AgdAlOpenLoop, ReachesIpoptsConstrainedOptimum) {
 
   Trajectory t = p.guess;
   auto solver = makeSolver("agd-al", {{"penalty_max", 100}});
-  EXPECT_EQ(solver->solve(p.ocp, t, Budget{2000}).iterations, 2000);
+  EXPECT_EQ(solver->solve(p.ocp, t, Budget{8000}).iterations, 8000);
   solver->setParameters({{"penalty_max", 100}, {"alpha", 0.02}});
-  EXPECT_EQ(solver->solve(p.ocp, t, Budget{500}).iterations, 500);
+  EXPECT_EQ(solver->solve(p.ocp, t, Budget{2000}).iterations, 2000);
   solver->setParameters({{"penalty_max", 100}, {"alpha", 0.005}});
-  EXPECT_EQ(solver->solve(p.ocp, t, Budget{500}).iterations, 500);
+  EXPECT_EQ(solver->solve(p.ocp, t, Budget{2000}).iterations, 2000);
   const double cost = p.ocp.rollout(t.us, t.xs);
   const double violation = test::maxViolation(p.ocp, t.us);
   EXPECT_NEAR(cost, optimum, 0.01 * std::abs(optimum));
   EXPECT_LE(violation, 1e-3);
   std::cout << GetParam().name << ": Ipopt J* = " << optimum << ", agd-al J = " << cost << " (gap "
             << (cost - optimum) / std::abs(optimum) << "), violation " << violation
-            << " after 3000 iterations\n";
+            << " after 12000 iterations\n";
 }
 
-// The wall only: on the joint family's problem (A6 <= 0.85 rad) this schedule
-// ends 1.9 % above Ipopt's optimum, feasible (measured); not yet within 1 %.
-INSTANTIATE_TEST_SUITE_P(Scenarios, AgdAlOpenLoop, testing::Values(test::constrainedProblems()[0]),
+INSTANTIATE_TEST_SUITE_P(Scenarios, AgdAlOpenLoop, testing::ValuesIn(test::constrainedProblems()),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // The multipliers carried from cycle to cycle hold the push-back the
