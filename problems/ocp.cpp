@@ -211,16 +211,26 @@ void Ocp::costDerivatives(int k, const VecRef& x, const VecRef& u, bool hessians
   costDerivatives(nodes_[k], x, u, k == horizon(), hessians);
 }
 
-void Ocp::gradient(std::vector<Vec>& grad) {
+void Ocp::gradient(std::vector<Vec>& grad) { adjointOverCalcDiff(grad, nullptr, nullptr); }
+
+void Ocp::gradient(std::vector<Vec>& grad, const std::vector<Vec>& xs,
+                   const StateGradientHook& hook) {
+  adjointOverCalcDiff(grad, &xs, &hook);
+}
+
+void Ocp::adjointOverCalcDiff(std::vector<Vec>& grad, const std::vector<Vec>* xs,
+                              const StateGradientHook* hook) {
   if (!derivatives_current_)
     throw std::logic_error("Ocp::gradient needs calcDiff after the last change of x0 or targets");
   const int N = horizon();
   lambda_next_ = nodes_[N].lx;
+  if (hook) hook->addStateGradient(N, *nodes_[N].dyn, (*xs)[N], lambda_next_);
   for (int k = N - 1; k >= 0; --k) {
     const NodeData& n = nodes_[k];
     grad[k] = n.lu;
     grad[k].noalias() += n.dyn->fu.transpose() * lambda_next_;
     lambda_ = n.lx;
+    if (hook && k > 0) hook->addStateGradient(k, *n.dyn, (*xs)[k], lambda_);
     lambda_.noalias() += n.dyn->fx.transpose() * lambda_next_;
     lambda_.swap(lambda_next_);
   }

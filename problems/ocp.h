@@ -128,6 +128,9 @@ class Ocp {
   // dJ/du_k by the adjoint pass over the last calcDiff; throws std::logic_error
   // when the problem changed since then.
   void gradient(std::vector<Vec>& grad);
+  // The same with the hook's additions to lx at nodes 1..N, at the states
+  // xs of the last calcDiff (ddp-al's gradient of J + penalty).
+  void gradient(std::vector<Vec>& grad, const std::vector<Vec>& xs, const StateGradientHook& hook);
   // dJ/du_k at (xs, us) into grad (N vectors of nu entries), by the adjoint
   // pass with the dynamics' vector-Jacobian products: no Jacobian is formed,
   // and a node's dynamics values are reused when its data holds them at
@@ -156,6 +159,9 @@ class Ocp {
   void costDerivatives(NodeData& n, const VecRef& x, const VecRef& u, bool terminal,
                        bool hessians) const;
   void requireNode(int node) const;
+  // The two gradients over the last calcDiff (hook and xs both null or both not).
+  void adjointOverCalcDiff(std::vector<Vec>& grad, const std::vector<Vec>* xs,
+                           const StateGradientHook* hook);
   // The node's dynamics compute the site's rotation iff a term on there reads it.
   void updateNeeds(NodeData& n) const;
 

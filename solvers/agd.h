@@ -19,26 +19,10 @@
 // bounds in the OCP the option does nothing.
 #pragma once
 
+#include "solvers/augmented_lagrangian.h"
 #include "solvers/solver.h"
 
 namespace mpc {
-
-// What an outer loop around AGD's iterations adds to them (agd-al,
-// solvers/agd_al.h): a penalty whose gradient the hook adds to the nodes'
-// lx, told of every rollout (to evaluate the constraints there) and of every
-// accepted iteration (to update its multipliers between them).
-class AgdAugmentation : public StateGradientHook {
- public:
-  // After every rollout of the solve: xs as rolled out, the nodes' data as
-  // the rollout left it.
-  virtual void rolledOut(const Ocp& ocp, const std::vector<Vec>& xs) = 0;
-  // After iteration `iteration` (0-based, within the solve) was accepted and
-  // its iterate rolled out.
-  virtual void iterationDone(int iteration) = 0;
-
- protected:
-  ~AgdAugmentation() = default;
-};
 
 class AgdSolver : public Solver {
  public:
@@ -46,10 +30,11 @@ class AgdSolver : public Solver {
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
   const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
-  // The same iterations on J plus the augmentation's penalty (null: none).
-  // The trace and result record J and the norm of the augmented gradient.
+  // The same iterations on the augmented Lagrangian J + sum_k P_k (agd-al;
+  // null: J), begun on this OCP. The trace and result record J and the norm
+  // of the augmented gradient.
   const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget,
-                           AgdAugmentation* augmentation);
+                           AugmentedLagrangian* lagrangian);
   void reset() override;
 
  private:

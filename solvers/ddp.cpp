@@ -80,10 +80,12 @@ bool DdpSolver::nodeStep(const Ocp&, const Vec&, const Mat& Quu, const Vec& Qu, 
 
 const ControlBounds& DdpSolver::bounds(const Ocp&) const { return unbounded(); }
 
-bool DdpSolver::backwardPass(const Ocp& ocp, const std::vector<Vec>& us) {
+bool DdpSolver::backwardPass(const Ocp& ocp, const Trajectory& t,
+                             AugmentedLagrangian* lagrangian) {
   const int N = ocp.horizon();
   Vx_[N] = ocp.node(N).lx;
   Vxx_[N] = ocp.node(N).lxx;
+  if (lagrangian) lagrangian->addGaussNewton(N, *ocp.node(N).dyn, t.xs[N], Vx_[N], Vxx_[N]);
   Vxx_[N].diagonal().array() += reg_;
   d1_ = d2_ = 0;
   for (int k = N - 1; k >= 0; --k) {
@@ -93,10 +95,11 @@ bool DdpSolver::backwardPass(const Ocp& ocp, const std::vector<Vec>& us) {
     fxT_Vxx_.noalias() = fx.transpose() * Vxx_[k + 1];
     fuT_Vxx_.noalias() = fu.transpose() * Vxx_[k + 1];
     Qx_ = n.lx;
+    Qxx_ = n.lxx;
+    if (lagrangian && k > 0) lagrangian->addGaussNewton(k, *n.dyn, t.xs[k], Qx_, Qxx_);
     Qx_.noalias() += fx.transpose() * Vx_[k + 1];
     Qu_ = n.lu;
     Qu_.noalias() += fu.transpose() * Vx_[k + 1];
-    Qxx_ = n.lxx;
     Qxx_.noalias() += fxT_Vxx_ * fx;
     Qux_ = n.lux;
     Qux_.noalias() += fuT_Vxx_ * fx;
@@ -105,7 +108,7 @@ bool DdpSolver::backwardPass(const Ocp& ocp, const std::vector<Vec>& us) {
     Quu_.diagonal().array() += reg_;
 
     bool clamped = false;
-    if (!nodeStep(ocp, us[k], Quu_, Qu_, Qux_, k_[k], K_[k], clamped)) return false;
+    if (!nodeStep(ocp, t.us[k], Quu_, Qu_, Qux_, k_[k], K_[k], clamped)) return false;
     Quu_k_.noalias() = Quu_ * k_[k];
     d1_ += Qu_.dot(k_[k]);
     d2_ += k_[k].dot(Quu_k_);
@@ -131,10 +134,11 @@ bool DdpSolver::backwardPass(const Ocp& ocp, const std::vector<Vec>& us) {
   return true;
 }
 
-double DdpSolver::forwardPass(Ocp& ocp, const Trajectory& t, double alpha) {
+double DdpSolver::forwardPass(Ocp& ocp, const Trajectory& t, double alpha,
+                              AugmentedLagrangian* lagrangian) {
   const int N = ocp.horizon();
   xs_try_[0] = ocp.initialState();
-  double cost = 0;
+  double cost = 0, penalty = 0;
   for (int k = 0; k < N; ++k) {
     dx_ = xs_try_[k] - t.xs[k];
     us_try_[k] = t.us[k] + alpha * k_[k];
@@ -142,11 +146,20 @@ double DdpSolver::forwardPass(Ocp& ocp, const Trajectory& t, double alpha) {
     clampToBounds(bounds(ocp), us_try_[k]);
     cost += ocp.step(k, xs_try_[k], us_try_[k], xs_try_[k + 1]);
     if (!std::isfinite(cost)) return cost;  // the rest of a blown-up rollout is wasted time
+    // step() left x_k's kinematics in node k's data.
+    if (lagrangian && k > 0) penalty += lagrangian->trialPenalty(k, *ocp.node(k).dyn, xs_try_[k]);
   }
-  return cost + ocp.terminalCost(xs_try_[N]);
+  trial_cost_ = cost + ocp.terminalCost(xs_try_[N]);
+  if (lagrangian) penalty += lagrangian->trialPenalty(N, *ocp.node(N).dyn, xs_try_[N]);
+  return trial_cost_ + penalty;
 }
 
 const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
+  return solve(ocp, t, budget, nullptr);
+}
+
+const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget,
+                                    AugmentedLagrangian* lagrangian) {
   const int N = ocp.horizon();
   if (static_cast<int>(t.us.size()) != N ||
       std::any_of(t.us.begin(), t.us.end(), [&](const Vec& u) { return u.size() != ocp.nu(); }))
@@ -159,20 +172,29 @@ const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
   for (Vec& u : t.us) clampToBounds(bounds(ocp), u);
 
   Stopwatch clock;
-  double cost = ocp.rollout(t.us, t.xs);
+  double cost = ocp.rollout(t.us, t.xs);  // J; merit is what the line search compares
+  double merit = cost;
+  if (lagrangian && std::isfinite(cost)) merit += lagrangian->evaluate(ocp, t.xs);
   result.times.rollout_us += clock.lap();
   result.initial_cost = cost;
   double grad_norm = std::numeric_limits<double>::quiet_NaN();
-  bool derivatives_current = false;
+  bool derivatives_current = false, gradient_current = false;
   if (!std::isfinite(cost)) tracker.diverged();
-  while (tracker.mayStart()) {
+  for (int iteration = 0; tracker.mayStart(); ++iteration) {
     clock.lap();
     if (!derivatives_current) {
       ocp.calcDiff(t.xs, t.us, true);
       result.times.derivatives_us += clock.lap();
-      ocp.gradient(grad_);
-      grad_norm = projectedGradientNorm(bounds(ocp), t.us, grad_);
       derivatives_current = true;
+      gradient_current = false;
+    }
+    if (!gradient_current) {
+      if (lagrangian)
+        ocp.gradient(grad_, t.xs, *lagrangian);
+      else
+        ocp.gradient(grad_);
+      grad_norm = projectedGradientNorm(bounds(ocp), t.us, grad_);
+      gradient_current = true;
       if (!std::isfinite(grad_norm)) {
         result.times.algebra_us += clock.lap();
         tracker.diverged();
@@ -180,26 +202,34 @@ const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
       }
     }
     // Before the convergence test, so a converged solve returns gains at its solution.
-    bool direction = backwardPass(ocp, t.us);
+    bool direction = backwardPass(ocp, t, lagrangian);
     while (!direction && reg_ < settings_.reg_max) {
       increaseRegularisation();
-      direction = backwardPass(ocp, t.us);
+      direction = backwardPass(ocp, t, lagrangian);
     }
     result.times.algebra_us += clock.lap();
     if (tracker.converged(grad_norm)) break;
 
     bool accepted = false;
     for (double alpha = 1; direction && alpha >= settings_.alpha_min; alpha *= 0.5) {
-      const double trial = forwardPass(ocp, t, alpha);
+      const double trial = forwardPass(ocp, t, alpha, lagrangian);
       if (!std::isfinite(trial)) continue;
       const double expected = -alpha * (d1_ + 0.5 * alpha * d2_);
-      if (std::abs(d1_) < settings_.th_grad || cost - trial >= settings_.th_accept * expected) {
+      if (std::abs(d1_) < settings_.th_grad || merit - trial >= settings_.th_accept * expected) {
         t.xs.swap(xs_try_);
         t.us.swap(us_try_);
-        cost = trial;
+        cost = trial_cost_;
+        merit = trial;
         accepted = true;
         break;
       }
+    }
+    if (lagrangian) {
+      // The accepted trial's rollout left its data in the nodes; a new
+      // multiplier or penalty changes the merit and its gradient.
+      if (accepted) lagrangian->evaluate(ocp, t.xs);
+      merit = cost + lagrangian->iterationDone(iteration);
+      gradient_current = false;
     }
     result.times.rollout_us += clock.lap();
 

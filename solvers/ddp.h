@@ -25,6 +25,13 @@
 // nodeStep() below is the one place the two differ, with bounds() naming the
 // box the forward pass clamps the trial controls into.
 //
+// ddp-al (solvers/ddp_al.h) runs ddp-box's iterations on J + sum_k P_k, an
+// augmented Lagrangian's penalty on nodes 1..N (solvers/augmented_lagrangian.h):
+// its gradient and Gauss-Newton Hessian join the nodes' lx and lxx in the
+// backward pass, the line search compares J + P, the convergence test reads
+// the augmented gradient, and the multipliers update after every iteration
+// (their own rule says when).
+//
 // Warm start: the trajectory's us are the initial guess; its xs are ignored
 // and re-rolled out from the OCP's x0. The regularisation carries over from
 // one solve to the next (so an MPC loop keeps what the last solve learnt;
@@ -40,6 +47,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "solvers/augmented_lagrangian.h"
 #include "solvers/solver.h"
 
 namespace mpc {
@@ -55,6 +63,10 @@ class DdpSolver : public Solver {
   nlohmann::json parameters() const override;
   // Throws std::invalid_argument when trajectory.us is not N controls of nu entries.
   const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
+  // The same iterations on the augmented Lagrangian, begun on this OCP
+  // (null: J). The trace and result record J and the augmented gradient's norm.
+  const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget,
+                           AugmentedLagrangian* lagrangian);
   void reset() override { reg_ = settings_.reg_init; }
   // N gains nu x nx from the last backward pass: at the returned iterate when
   // the solve converged, else at the iterate the last iteration started from.
@@ -87,16 +99,18 @@ class DdpSolver : public Solver {
 
   // Sizes the per-node storage for the OCP; allocates only when N, nx or nu change.
   void allocate(const Ocp& ocp);
-  // Gains, Vx, Vxx, d1, d2 from the OCP's last calcDiff at controls us; false
-  // when Quu + reg I is not positive definite or the value function is not finite.
-  bool backwardPass(const Ocp& ocp, const std::vector<Vec>& us);
-  // Rolls the trial (xs_try_, us_try_) out from x0 along step alpha; returns its cost.
-  double forwardPass(Ocp& ocp, const Trajectory& t, double alpha);
+  // Gains, Vx, Vxx, d1, d2 from the OCP's last calcDiff at t (and the
+  // penalty's derivatives there); false when Quu + reg I is not positive
+  // definite or the value function is not finite.
+  bool backwardPass(const Ocp& ocp, const Trajectory& t, AugmentedLagrangian* lagrangian);
+  // Rolls the trial (xs_try_, us_try_) out from x0 along step alpha; returns
+  // J + the penalty there, with J in trial_cost_.
+  double forwardPass(Ocp& ocp, const Trajectory& t, double alpha, AugmentedLagrangian* lagrangian);
   void increaseRegularisation();
 
   Settings settings_;
   double reg_ = settings_.reg_init;
-  double d1_ = 0, d2_ = 0;
+  double d1_ = 0, d2_ = 0, trial_cost_ = 0;
 
   std::vector<Mat> K_, Vxx_;
   std::vector<Vec> k_, Vx_;

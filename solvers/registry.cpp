@@ -7,6 +7,7 @@
 #include "solvers/agd.h"
 #include "solvers/agd_al.h"
 #include "solvers/ddp.h"
+#include "solvers/ddp_al.h"
 #include "solvers/ddp_box.h"
 #include "solvers/gd.h"
 #include "solvers/ipopt.h"
@@ -21,6 +22,7 @@ const std::vector<std::pair<std::string, Factory>>& factories() {
       {"agd", [] { return std::make_unique<AgdSolver>(); }},
       {"agd-al", [] { return std::make_unique<AgdAlSolver>(); }},
       {"ddp", [] { return std::make_unique<DdpSolver>(); }},
+      {"ddp-al", [] { return std::make_unique<DdpAlSolver>(); }},
       {"ddp-box", [] { return std::make_unique<DdpBoxSolver>(); }},
       {"gd", [] { return std::make_unique<GdSolver>(); }},
       {"ipopt", [] { return std::make_unique<IpoptSolver>(); }},

@@ -78,13 +78,15 @@ namespace mpc {
 namespace {
 
 const std::string kDisturbance = std::string(MPC_SOURCE_DIR) + "/configs/disturbance.json";
+const std::string kWall = std::string(MPC_SOURCE_DIR) + "/configs/circle-wall.json";
 
 // Allocations in the cycles after the first of a closed loop of the
-// disturbance scenario, 0.3 s (300 cycles, 100 of them sampled for
-// per_iteration_fit) with one push in it.
-long allocationsAfterTheFirstCycle(const std::string& solver, int iterations) {
+// disturbance scenario (or another), 0.3 s (300 cycles, 100 of them sampled
+// for per_iteration_fit) with one push in it.
+long allocationsAfterTheFirstCycle(const std::string& solver, int iterations,
+                                   const std::string& config = kDisturbance) {
   const Config c =
-      loadConfig(kDisturbance, {"duration_s=0.3", "solver.name=" + solver,
+      loadConfig(config, {"duration_s=0.3", "solver.name=" + solver,
                                 "solver.budget.iterations=" + std::to_string(iterations),
                                 R"(disturbance.pushes=[{"start_s": 0.1, "duration_s": 0.1,)"
                                 R"( "force_n": [0, 30, 0]}])"});
@@ -106,6 +108,15 @@ TEST(Allocation, AgdAllocatesNothingPerCycleAfterTheFirst) {
 
 TEST(Allocation, DdpAllocatesNothingPerCycleAfterTheFirst) {
   EXPECT_EQ(allocationsAfterTheFirstCycle("ddp", 2), 0);
+}
+
+// The constrained solvers on the wall, where the penalty is active.
+TEST(Allocation, AgdAlAllocatesNothingPerCycleAfterTheFirst) {
+  EXPECT_EQ(allocationsAfterTheFirstCycle("agd-al", 8, kWall), 0);
+}
+
+TEST(Allocation, DdpAlAllocatesNothingPerCycleAfterTheFirst) {
+  EXPECT_EQ(allocationsAfterTheFirstCycle("ddp-al", 2, kWall), 0);
 }
 
 TEST(Allocation, GdAllocatesNothingPerCycleAfterTheFirst) {

@@ -1,0 +1,121 @@
+#include "solvers/augmented_lagrangian.h"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+#include "solvers/params.h"
+
+namespace mpc {
+
+namespace {
+const char* const kKeys[] = {"penalty_initial",     "penalty_max",
+                             "penalty_growth",      "violation_decrease",
+                             "violation_tolerance", "multiplier_update_every",
+                             "reset_multipliers"};
+const double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+void AugmentedLagrangian::setParameters(const nlohmann::json& params, Solver& inner) {
+  Params p(params, "solver.params");
+  Settings next;
+  next.update_every = s_.update_every;  // the solver's default stays its default
+  next.penalty_initial = p.number("penalty_initial", next.penalty_initial, 1e-12, 1e12);
+  next.penalty_max = p.number("penalty_max", next.penalty_max, 1e-12, 1e12);
+  if (next.penalty_max < next.penalty_initial)
+    throw std::invalid_argument(p.keyPath("penalty_max") + ": must be >= penalty_initial");
+  next.penalty_growth = p.number("penalty_growth", next.penalty_growth, 1, 1e6);
+  next.violation_decrease = p.number("violation_decrease", next.violation_decrease, 0, 1);
+  next.violation_tolerance = p.number("violation_tolerance", next.violation_tolerance, 0, kInf);
+  next.update_every = p.integer("multiplier_update_every", next.update_every, 1, 1000000);
+  next.reset_multipliers = p.boolean("reset_multipliers", next.reset_multipliers);
+  nlohmann::json rest = params;
+  for (const char* key : kKeys) rest.erase(key);
+  inner.setParameters(rest);  // which names any key neither knows
+  s_ = next;
+}
+
+void AugmentedLagrangian::addParameters(nlohmann::json& j) const {
+  j.update({{"penalty_initial", s_.penalty_initial},
+            {"penalty_max", s_.penalty_max},
+            {"penalty_growth", s_.penalty_growth},
+            {"violation_decrease", s_.violation_decrease},
+            {"violation_tolerance", s_.violation_tolerance},
+            {"multiplier_update_every", s_.update_every},
+            {"reset_multipliers", s_.reset_multipliers}});
+}
+
+void AugmentedLagrangian::begin(const Ocp& ocp) {
+  const ConstraintSet& constraints = ocp.constraints();
+  const size_t nodes = ocp.horizon() + 1;
+  const int rows = constraints.dim();
+  const bool fits = lambda_.size() == nodes && lambda_[0].size() == rows;
+  if (!fits) {
+    g_.assign(nodes, Vec::Zero(rows));
+    weight_.assign(nodes, Vec::Zero(rows));
+    active_.assign(nodes, false);
+    lambda_.assign(nodes, Vec::Zero(rows));
+    g_trial_.setZero(rows);
+    jacobian_.setZero(rows, ocp.nx());
+  }
+  if (s_.reset_multipliers || !fits) {
+    for (Vec& l : lambda_) l.setZero();  // in place: a reset every cycle allocates nothing
+    mu_ = s_.penalty_initial;
+    previous_violation_ = kInf;
+  }
+  constraints_ = &constraints;
+}
+
+double AugmentedLagrangian::updateWeights() {
+  double sum = 0;
+  for (size_t k = 1; k < g_.size(); ++k) {
+    weight_[k] = (lambda_[k] + mu_ * g_[k]).cwiseMax(0.0);
+    active_[k] = (weight_[k].array() > 0).any();
+    sum += (weight_[k].squaredNorm() - lambda_[k].squaredNorm()) / (2 * mu_);
+  }
+  return sum;
+}
+
+double AugmentedLagrangian::evaluate(const Ocp& ocp, const std::vector<Vec>& xs) {
+  for (size_t k = 1; k < g_.size(); ++k) constraints_->calc(*ocp.node(k).dyn, xs[k], g_[k]);
+  return updateWeights();
+}
+
+double AugmentedLagrangian::iterationDone(int iteration) {
+  if ((iteration + 1) % s_.update_every == 0) {
+    double violation = 0;
+    for (size_t k = 1; k < g_.size(); ++k) {
+      lambda_[k] = weight_[k];
+      violation = std::max(violation, g_[k].maxCoeff());
+    }
+    if (violation > s_.violation_tolerance &&
+        violation > s_.violation_decrease * previous_violation_)
+      mu_ = std::min(s_.penalty_max, s_.penalty_growth * mu_);
+    previous_violation_ = violation;
+  }
+  return updateWeights();
+}
+
+double AugmentedLagrangian::trialPenalty(int k, const DynamicsData& d, const VecRef& x) {
+  constraints_->calc(d, x, g_trial_);
+  const Vec& lambda = lambda_[k];
+  return ((lambda + mu_ * g_trial_).cwiseMax(0.0).squaredNorm() - lambda.squaredNorm()) / (2 * mu_);
+}
+
+void AugmentedLagrangian::addStateGradient(int k, const DynamicsData& d, const VecRef& x,
+                                           Vec& lx) const {
+  if (active_[k]) constraints_->addJacobianTransposeTimes(d, x, weight_[k], lx);
+}
+
+void AugmentedLagrangian::addGaussNewton(int k, const DynamicsData& d, const VecRef& x, Vec& lx,
+                                         Mat& lxx) {
+  if (!active_[k]) return;
+  constraints_->jacobian(d, x, jacobian_);
+  for (int i = 0; i < jacobian_.rows(); ++i) {
+    if (weight_[k][i] <= 0) continue;
+    lx.noalias() += weight_[k][i] * jacobian_.row(i).transpose();
+    lxx.noalias() += mu_ * jacobian_.row(i).transpose() * jacobian_.row(i);
+  }
+}
+
+}  // namespace mpc

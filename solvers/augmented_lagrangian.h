@@ -1,0 +1,99 @@
+// The PHR augmented Lagrangian of the OCP's inequality constraints
+// g(x_k) <= 0 on nodes 1..N (problems/constraints/constraint_set.h): the
+// multipliers, the penalty and their updates, shared by agd-al (around
+// AGD's iterations) and ddp-al (around ddp-box's). The solver minimises over
+// the controls
+//   L(U) = J(U) + sum_{k=1..N} P_k,
+//   P_k = sum_i (1 / (2 mu)) (max(0, lambda_ki + mu g_ki)^2 - lambda_ki^2),
+// whose gradient adds (dg/dx)^T w_k to node k's lx, w_k = max(0, lambda_k + mu g_k),
+// and whose Gauss-Newton Hessian adds mu (dg/dx)^T (dg/dx) over the rows with w > 0.
+//
+// Updates, after every `multiplier_update_every` (M) iterations of a solve,
+// at the iterate just evaluated:
+//   multipliers  lambda_k <- max(0, lambda_k + mu g_k)
+//   violation    c = max_{k,i} max(0, g_ki)
+//   penalty      mu <- min(penalty_max, penalty_growth mu) when
+//                c > violation_tolerance and c > violation_decrease c_prev
+//                (the violation did not fall by that factor since the last
+//                update); then c_prev <- c.
+// Parameters (solver.params):
+//   penalty_initial        mu at the start and after a reset      (default 100)
+//   penalty_max            the cap on mu                          (default 1e6)
+//   penalty_growth         beta, mu's factor                      (default 10)
+//   violation_decrease     the factor c must fall by per update   (default 0.25)
+//   violation_tolerance    c at or below it never grows mu        (default 1e-4)
+//   multiplier_update_every  M, iterations per update             (the solver's default)
+//   reset_multipliers      start every solve from lambda = 0, mu = penalty_initial
+//                          (default false: carried over)
+//
+// MPC: lambda, mu and c_prev carry over between solves like ADAM's moments,
+// node by node without a shift (the warm start's controls are not shifted
+// either: a 1 ms cycle is a fraction of a node's dt). reset(), a change of
+// the horizon or of the constraints' rows reset them, as reset_multipliers
+// does every solve. Nothing allocates after the first solve.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "problems/ocp.h"
+#include "solvers/solver.h"
+
+namespace mpc {
+
+class AugmentedLagrangian : public StateGradientHook {
+ public:
+  explicit AugmentedLagrangian(int default_update_every) { s_.update_every = default_update_every; }
+
+  // Reads the keys above from params and gives the rest to the inner
+  // solver; throws std::invalid_argument naming a bad or unknown key.
+  // Nothing changes unless all are valid.
+  void setParameters(const nlohmann::json& params, Solver& inner);
+  // The keys above with their values, added to the inner solver's.
+  void addParameters(nlohmann::json& params) const;
+  void reset() { lambda_.clear(); }
+
+  // Before a solve on the OCP with constraints: sizes or resets the
+  // multipliers as above. Until end() the OCP must outlive this.
+  void begin(const Ocp& ocp);
+  void end() { constraints_ = nullptr; }
+
+  // g and the weights at the iterate xs, the nodes' data as its rollout left
+  // them; returns sum_k P_k there.
+  double evaluate(const Ocp& ocp, const std::vector<Vec>& xs);
+  // After iteration `iteration` (0-based within the solve) of the iterate
+  // last evaluated: the updates above when M divides iteration + 1. Returns
+  // sum_k P_k at that iterate under the multipliers and penalty now.
+  double iterationDone(int iteration);
+  // P_k at x without touching the iterate's values (a line search's trial);
+  // d holds ee_pos at x's q.
+  double trialPenalty(int k, const DynamicsData& d, const VecRef& x);
+  // lx += (dg/dx)^T w_k at the evaluated iterate (node k = 1..N; d holds ee_jac).
+  void addStateGradient(int k, const DynamicsData& d, const VecRef& x, Vec& lx) const override;
+  // lx as above and lxx += mu (dg/dx)^T (dg/dx) over node k's rows with w > 0.
+  void addGaussNewton(int k, const DynamicsData& d, const VecRef& x, Vec& lx, Mat& lxx);
+
+  // Node k's multipliers (k = 1..N; empty before the first constrained solve).
+  const std::vector<Vec>& multipliers() const { return lambda_; }
+  double penalty() const { return mu_; }
+
+ private:
+  double updateWeights();  // w_k from lambda, mu and g; returns sum_k P_k
+
+  struct Settings {
+    double penalty_initial = 100, penalty_max = 1e6, penalty_growth = 10;
+    double violation_decrease = 0.25, violation_tolerance = 1e-4;
+    int update_every = 1;
+    bool reset_multipliers = false;
+  };
+  Settings s_;
+  const ConstraintSet* constraints_ = nullptr;  // the solving OCP's
+  // Per node 0..N (node 0, the fixed initial state, stays unused).
+  std::vector<Vec> lambda_, g_, weight_;
+  std::vector<bool> active_;  // whether weight_[k] has a nonzero entry
+  Vec g_trial_;
+  Mat jacobian_;
+  double mu_ = 0, previous_violation_ = 0;
+};
+
+}  // namespace mpc
