@@ -12,7 +12,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 SOLVER_COLORS = {"agd": "tab:orange", "gd": "tab:green", "nesterov": "tab:purple",
-                 "ddp": "tab:blue", "ipopt": "black"}
+                 "ddp": "tab:blue", "ipopt": "black",
+                 # the constrained solvers, apart from each other in one figure
+                 "agd-al": "tab:red", "ddp-al": "tab:cyan", "ddp-box": "tab:brown"}
 # The order of the paper's solvers in tables and legends; any other solver a
 # result file holds follows them, by name.
 SOLVER_ORDER = ["agd", "gd", "nesterov", "ddp", "ipopt"]
@@ -30,6 +32,23 @@ def solver_color(name):
     if name in SOLVER_COLORS:
         return SOLVER_COLORS[name]
     return OTHER_COLORS[sum(map(ord, name)) % len(OTHER_COLORS)]
+
+
+def solver_params(m):
+    """A run's solver.params as its config gave them ({} without)."""
+    return m.get("config", {}).get("solver", {}).get("params", {})
+
+
+def solver_label(m):
+    """A run's solver with the options that make it another method (projection,
+    multipliers reset every cycle)."""
+    params = solver_params(m)
+    name = m["solver"]
+    if params.get("project_controls"):
+        name += " (projection)"
+    if params.get("reset_multipliers"):
+        name += " (multipliers reset)"
+    return name
 
 
 def study_solvers(study):

@@ -13,7 +13,7 @@ the motor's ctrlrange, wider than the scenario's limits).
 import argparse
 import os
 
-from common import fail, plt, read_csv, read_json, save, solver_color
+from common import fail, plt, read_csv, read_json, save, solver_color, solver_label
 
 LABEL = "torque-limited"
 
@@ -40,13 +40,6 @@ def _budget(m):
     return f"{b['iterations']} it"
 
 
-def _solver(m):
-    name = m["solver"]
-    if m["config"]["solver"]["params"].get("project_controls"):
-        name += " (projection)"
-    return name
-
-
 def _num(x, digits=4):
     return "—" if x is None else f"{x:.{digits}g}"
 
@@ -65,7 +58,7 @@ def section(runs):
         v = m.get("constraints", {}).get("torque", {})
         fraction = v.get("violating_fraction")
         lines.append(" | ".join([
-            f"| `{name}`", _solver(m), _budget(m), m["status"],
+            f"| `{name}`", solver_label(m), _budget(m), m["status"],
             _num(m["tracking_error_mm"]["rms"]), _num(m["tracking_error_mm"]["max"]),
             _num(m["running_cost"]["mean"]), _num(v.get("max_violation"), 3),
             _num(v.get("violation_integral"), 3),
@@ -116,10 +109,10 @@ def main():
     fig, ax = plt.subplots(figsize=(10, 4.5))
     for name, m, ts in series:
         style = (dict(lw=4, alpha=0.3, color="black", zorder=1) if m["solver"] == "ipopt"
-                 else dict(lw=0.9, color=solver_color(_solver(m)), zorder=2))
+                 else dict(lw=0.9, color=solver_color(solver_label(m)), zorder=2))
         if m["budget"]["mode"] == "equal_compute":
             style["ls"] = "--"
-        ax.plot(ts["t_s"], ts[f"torque_{joint}_nm"], label=f"{_solver(m)}, {_budget(m)}",
+        ax.plot(ts["t_s"], ts[f"torque_{joint}_nm"], label=f"{solver_label(m)}, {_budget(m)}",
                 **style)
     for bound in limits[joint]:
         ax.axhline(bound, color="red", lw=1, ls=":")

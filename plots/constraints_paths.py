@@ -14,7 +14,8 @@ import argparse
 import math
 import os
 
-from common import fail, plt, read_csv, read_json, save, solver_color, solver_order
+from common import (fail, plt, read_csv, read_json, save, solver_color, solver_label, solver_order,
+                    solver_params)
 
 
 def label(m):
@@ -22,15 +23,17 @@ def label(m):
     if m["solver"] == "ipopt":
         return "ipopt (converged every cycle)"
     if b["mode"] == "equal_compute":
-        return f"{m['solver']} (equal compute, {b['iterations']} it)"
-    return f"{m['solver']} ({b['iterations']} it)"
+        return f"{solver_label(m)} (equal compute, {b['iterations']} it)"
+    return f"{solver_label(m)} ({b['iterations']} it)"
 
 
 def style(m):
     if m["solver"] == "ipopt":
         return dict(lw=4, alpha=0.3, color="black", zorder=1)
     dashed = m["budget"]["mode"] == "equal_compute"
-    return dict(lw=0.9, color=solver_color(m["solver"]), ls="--" if dashed else "-", zorder=2)
+    dotted = solver_params(m).get("reset_multipliers", False)
+    return dict(lw=0.9, color=solver_color(m["solver"]), ls=":" if dotted else "--" if dashed else "-",
+                zorder=2)
 
 
 def load(paths):
@@ -46,7 +49,8 @@ def load(paths):
     if not runs:
         fail("no run with constraints among the files given")
     order = solver_order(m["solver"] for m, _ in runs)
-    return sorted(runs, key=lambda r: (order.index(r[0]["solver"]), r[0]["budget"]["mode"]))
+    return sorted(runs, key=lambda r: (order.index(r[0]["solver"]), r[0]["budget"]["mode"],
+                                       solver_label(r[0])))
 
 
 def wall_panel(ax, runs):

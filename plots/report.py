@@ -23,7 +23,7 @@ import fidelity
 import frontier
 import robots_tasks
 import robustness
-from common import fail, read_csv, read_json, solver_order, study_solvers
+from common import fail, read_csv, read_json, solver_label, solver_order, study_solvers
 
 # The paper's claims and the reference measurements of configs/paper-setup.md.
 PAPER = {
@@ -186,7 +186,7 @@ def ordered(runs, scenario):
     order = {"paper": 0, "equal": 1, "reference": 2}
     chosen = [m for m in runs.values() if m["scenario"] == scenario]
     solvers = solver_order(m["solver"] for m in chosen)
-    return sorted(chosen, key=lambda m: (order[kind(m)], solvers.index(m["solver"])))
+    return sorted(chosen, key=lambda m: (order[kind(m)], solvers.index(m["solver"]), solver_label(m)))
 
 
 def constraint_table(runs, scenario):
@@ -194,7 +194,7 @@ def constraint_table(runs, scenario):
     rows = []
     for m in ordered(runs, scenario):
         for family, v in m.get("constraints", {}).items():
-            rows.append([m["solver"], budget_text(m), family, num(v["max_violation"]),
+            rows.append([solver_label(m), budget_text(m), family, num(v["max_violation"]),
                          num(v["violation_integral"]), percent(v["violating_fraction"])])
     if not rows:
         return None
@@ -207,7 +207,7 @@ def scenario_table(runs, scenario):
     rows = []
     for m in ordered(runs, scenario):
         e, s = m["tracking_error_mm"], m["solve_time_us"]
-        rows.append([m["solver"], budget_text(m), num(e["rms"]), num(e["p95"]), num(e["max"]),
+        rows.append([solver_label(m), budget_text(m), num(e["rms"]), num(e["p95"]), num(e["max"]),
                      num(m["running_cost"]["mean"]), num(s["mean"]), num(s["p99"]),
                      num(m["iterations_per_cycle"]["mean"]), iteration_cost_text(m),
                      f"{m['deadline_misses']} of {m['cycles']} (> {m['budget']['deadline_us']:g} us)",
@@ -539,8 +539,8 @@ def write_report(outdir):
         if violations:
             parts += ["Constraint violation v = max(0, max_i g_i) at the plant's state, per family, "
                       "over the scored window (m for `ee_half_spaces`, rad for `joint_position`, "
-                      "rad/s for `joint_velocity`); of these solvers only `agd-al` and `ipopt` "
-                      "see these families.",
+                      "rad/s for `joint_velocity`); of these solvers only `agd-al`, `ddp-al` and "
+                      "`ipopt` see these families.",
                       violations]
         if scenario == "disturbance":
             parts += ["Per push: peak deviation from the same run without pushes, and the time "

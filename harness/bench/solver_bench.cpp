@@ -1,5 +1,5 @@
 // Per-solver microbenchmarks on the paper OCP (configs/circle.json; ddp-box on
-// configs/circle-torque-limited.json and agd-al on configs/circle-wall.json,
+// configs/circle-torque-limited.json, agd-al and ddp-al on configs/circle-wall.json,
 // whose bounds and table bind in this problem, so that their time per
 // iteration includes the constraints'): one iteration of each solver, one
 // rollout, the cost derivatives, Ipopt to tolerance, and one plant step.
@@ -42,11 +42,12 @@ struct PaperProblem {
 };
 
 // The constrained solvers time their problems where the constraints bind:
-// ddp-box's box QP on the torque-limited circle, agd-al's penalty at the
-// table; without them their iterations are ddp's and agd's.
+// ddp-box's box QP on the torque-limited circle, agd-al's and ddp-al's
+// penalty at the table; without them their iterations are ddp's, agd's and
+// ddp-box's.
 const char* problemFor(const std::string& name) {
   if (name == "ddp-box") return "circle-torque-limited.json";
-  if (name == "agd-al") return "circle-wall.json";
+  if (name == "agd-al" || name == "ddp-al") return "circle-wall.json";
   return "circle.json";
 }
 
