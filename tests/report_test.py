@@ -50,6 +50,21 @@ class Quality(unittest.TestCase):
                          "**poor** (diverged)")
 
 
+class TimingCheck(unittest.TestCase):
+    def test_runs_whose_work_varies_from_cycle_to_cycle_are_left_out(self):
+        def timed(solver, mean, p50, iterations):
+            m = run(solver, 40.0)
+            m["solve_time_us"] = {"mean": mean, "p50": p50}
+            m["iterations_per_cycle"] = {"min": iterations[0], "max": iterations[1]}
+            return m
+        runs = {"agd": timed("agd", 110.0, 100.0, (8, 8)),
+                "ipopt": timed("ipopt", 177.0, 100.0, (8, 100)),
+                "ddp": timed("ddp", 105.0, 100.0, (2, 2))}
+        self.assertEqual(report.timing_spread(runs), ("agd", 1.1))
+        runs["ddp"]["solve_time_us"]["mean"] = 130.0
+        self.assertEqual(report.timing_spread(runs), ("ddp", 1.3))
+
+
 class Constraints(unittest.TestCase):
     def test_each_family_of_each_run_gets_a_row_and_runs_without_none(self):
         wall = {"max_violation": 0.002, "violation_integral": 0.0015, "violating_fraction": 0.25}
