@@ -23,7 +23,8 @@ import fidelity
 import frontier
 import robots_tasks
 import robustness
-from common import fail, read_csv, read_json, solver_label, solver_order, study_solvers
+from common import (fail, read_csv, read_json, solver_label, solver_order, solver_params,
+                    study_solvers)
 
 # The paper's claims and the reference measurements of configs/paper-setup.md.
 PAPER = {
@@ -200,6 +201,36 @@ def constraint_table(runs, scenario):
         return None
     return table(["solver", "budget", "family", "max violation", "integral (unit s)",
                   "cycles violating > 1e-4"], rows)
+
+
+def multiplier_carry_text(runs, scenario):
+    """Per solver run both with its multipliers carried over and reset every cycle (same
+    budget): which violated less, measured; None without such pairs."""
+    chosen = [m for m in ordered(runs, scenario) if m.get("constraints")]
+    sentences = []
+    for m in chosen:
+        if solver_params(m).get("reset_multipliers"):
+            continue
+        reset = [r for r in chosen if r["solver"] == m["solver"] and r["budget"] == m["budget"]
+                 and solver_params(r).get("reset_multipliers")]
+        if not reset:
+            continue
+        for family, carried in m["constraints"].items():
+            other = reset[0]["constraints"][family]
+            less = ("carrying them over violates less" if
+                    carried["violation_integral"] < other["violation_integral"] else
+                    "carrying them over does **not** violate less")
+            sentences.append(
+                f"`{m['solver']}` at {budget_text(m)}, `{family}`: {less} (max "
+                f"{num(carried['max_violation'])} carried against {num(other['max_violation'])} "
+                f"reset, integral {num(carried['violation_integral'])} against "
+                f"{num(other['violation_integral'])}; tracking rms "
+                f"{num(m['tracking_error_mm']['rms'])} against "
+                f"{num(reset[0]['tracking_error_mm']['rms'])} mm).")
+    if not sentences:
+        return None
+    return "Multipliers carried from cycle to cycle against reset every cycle: " + " ".join(
+        sentences)
 
 
 def scenario_table(runs, scenario):
@@ -546,6 +577,9 @@ def write_report(outdir):
                       "rad/s for `joint_velocity`); of these solvers only `agd-al`, `ddp-al` and "
                       "`ipopt` see these families.",
                       violations]
+            carry = multiplier_carry_text(runs, scenario)
+            if carry:
+                parts.append(carry)
         if scenario == "disturbance":
             parts += ["Per push: peak deviation from the same run without pushes, and the time "
                       "from the push's end until the deviation stays below its threshold.",

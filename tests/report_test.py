@@ -50,6 +50,26 @@ class Quality(unittest.TestCase):
                          "**poor** (diverged)")
 
 
+class MultiplierCarry(unittest.TestCase):
+    def test_carried_and_reset_runs_of_a_solver_are_compared_and_either_verdict_is_said(self):
+        def al(reset, integral, maximum):
+            m = run("ddp-al", 45.0)
+            m["scenario"] = "circle-wall"
+            m["config"]["solver"] = {"params": {"reset_multipliers": True} if reset else {}}
+            m["constraints"] = {"ee_half_spaces": {"max_violation": maximum,
+                                                   "violation_integral": integral,
+                                                   "violating_fraction": 0.01}}
+            return m
+        runs = {"a": al(False, 1e-4, 1e-3), "b": al(True, 4e-5, 4e-4)}
+        text = report.multiplier_carry_text(runs, "circle-wall")
+        self.assertIn("carrying them over does **not** violate less", text)
+        self.assertIn("max 0.001 carried against 0.0004 reset", text)
+        runs["b"]["constraints"]["ee_half_spaces"]["violation_integral"] = 1e-3
+        self.assertIn("carrying them over violates less",
+                      report.multiplier_carry_text(runs, "circle-wall"))
+        self.assertIsNone(report.multiplier_carry_text({"a": runs["a"]}, "circle-wall"))
+
+
 class TimingCheck(unittest.TestCase):
     def test_runs_whose_work_varies_from_cycle_to_cycle_are_left_out(self):
         def timed(solver, mean, p50, iterations):
