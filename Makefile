@@ -24,9 +24,13 @@ deps:
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
 
+# The studies need only mpcbench: they build it alone (the tests and the
+# benchmarks are about half of a clean build's time).
+BUILD_TARGETS :=
+reproduce robustness frontier soak test-slurm: BUILD_TARGETS := --target mpcbench
 build: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DMPC_WERROR=$(WERROR) > /dev/null
-	@cmake --build $(BUILD) -j $(JOBS)
+	@cmake --build $(BUILD) -j $(JOBS) $(BUILD_TARGETS)
 
 test: build
 	ctest --test-dir $(BUILD) -j $(JOBS) --output-on-failure --timeout 600
