@@ -460,11 +460,14 @@ def calibration_drift(m):
 
 
 def timing_spread(runs):
-    """(run, its mean over median solve time): the largest among the runs with status ok
-    whose every cycle did the same number of iterations (a solve to convergence varies
-    its work from cycle to cycle, and so its mean from its median, on a quiet machine)."""
+    """(run, its mean over median solve time): the largest among AGD's runs with status ok
+    at a fixed iteration count. Their cycles are the same work (no line search, no
+    iterations to convergence), so the spread measures the machine alone; DDP's line
+    search and Ipopt's varying iteration counts spread their solve times on a quiet
+    machine too (ddp-al 1.26, Ipopt 1.96 in one quiet reference run)."""
     spread = {name: m["solve_time_us"]["mean"] / m["solve_time_us"]["p50"]
               for name, m in runs.items() if m["status"] == "ok" and m["solve_time_us"]["p50"]
+              and m["solver"] == "agd"
               and m["iterations_per_cycle"]["min"] == m["iterations_per_cycle"]["max"]}
     worst = max(spread, key=spread.get)
     return worst, spread[worst]
@@ -486,7 +489,7 @@ def build_section(runs):
     worst, spread = timing_spread(runs)
     busy = ("**the machine was busy during these runs: the timing numbers are not representative**"
             if spread > BUSY else "consistent with a quiet machine")
-    lines.append(f"- timing check: over the runs that finished with the same iterations every "
+    lines.append(f"- timing check: over AGD's runs that finished with the same iterations every "
                  f"cycle, a run's mean solve time over its "
                  f"median is at most {spread:.2f} (`{worst}`; preempted solves make it grow), "
                  f"{busy} (threshold {BUSY:g})")

@@ -71,18 +71,19 @@ class MultiplierCarry(unittest.TestCase):
 
 
 class TimingCheck(unittest.TestCase):
-    def test_runs_whose_work_varies_from_cycle_to_cycle_are_left_out(self):
+    def test_only_agds_runs_at_a_fixed_count_measure_the_machine(self):
         def timed(solver, mean, p50, iterations):
             m = run(solver, 40.0)
             m["solve_time_us"] = {"mean": mean, "p50": p50}
             m["iterations_per_cycle"] = {"min": iterations[0], "max": iterations[1]}
             return m
         runs = {"agd": timed("agd", 110.0, 100.0, (8, 8)),
+                "agd-equal": timed("agd", 150.0, 100.0, (60, 85)),
                 "ipopt": timed("ipopt", 177.0, 100.0, (8, 100)),
-                "ddp": timed("ddp", 105.0, 100.0, (2, 2))}
+                "ddp": timed("ddp", 126.0, 100.0, (2, 2))}
         self.assertEqual(report.timing_spread(runs), ("agd", 1.1))
-        runs["ddp"]["solve_time_us"]["mean"] = 130.0
-        self.assertEqual(report.timing_spread(runs), ("ddp", 1.3))
+        runs["agd-2"] = timed("agd", 130.0, 100.0, (2, 2))
+        self.assertEqual(report.timing_spread(runs), ("agd-2", 1.3))
 
 
 class Constraints(unittest.TestCase):
