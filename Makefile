@@ -36,12 +36,13 @@ test: build
 	ctest --test-dir $(BUILD) -j $(JOBS) --output-on-failure --timeout 600
 	$(PYTHON) harness/gate.py --mpcbench $(BUILD)/mpcbench
 
-# Sanitizer builds, each in a directory of its own: -O2 without NDEBUG, so
-# that assert() and Eigen's index and size checks are live as well (-O2: the
-# closed-loop tests ran 25-30 % faster under ASan than at -O1, measured).
+# Sanitizer builds, each in a directory of its own: -O1 without NDEBUG, so
+# that assert() and Eigen's index and size checks are live as well. (At -O2
+# the closed-loop tests ran 25-30 % faster, but ModelDefaults' bit-for-bit
+# circle differed in its last bit: measured, not taken.)
 ASAN_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
-SANITIZER_FLAGS := -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g" \
+SANITIZER_FLAGS := -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" \
   -DMPC_WERROR=$(WERROR)
 # A finding fails: UBSan stops at its first report (halt_on_error, and the
 # code is built without recovery), ASan at its first error, LeakSanitizer at
@@ -50,19 +51,29 @@ SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1:strict
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
 # The unit tests under AddressSanitizer and UBSan (GCC's undefined set does
-# not include float-cast-overflow: named here). Tests labelled python run no
-# C++ of the suite's own and are left out, and so are the robots-and-tasks
-# closed loops of the iiwa on its default task, the circle: ClosedLoop's
-# AgdWithEightIterations... and DdpWithTwoIterations... run the same solvers
-# on the same model and task, and the Panda and UR5e runs the model-defaults
-# path (the two took 150 s of the sanitizer run's time).
-ASAN_EXCLUDE := ^RobotsAndTasks/DefaultTask.ClosedLoopTracksItWithoutDiverging/iiwa_
+# not include float-cast-overflow: named here). Left out, to keep .ci/run
+# within its 45 minutes (it took 2743 s with them):
+# - tests labelled python, which run no C++ of the suite's own;
+# - the studies driven from Python through mpcbench, the gate, the tuning,
+#   the frontier and the fault injection (690 s of the sanitizer run at -O2):
+#   their C++ is mpcbench's run, sweep and output paths, which the in-process
+#   ClosedLoop, Cli and Output tests run under the sanitizers;
+# - the robots-and-tasks closed loops of the iiwa on its default task, the
+#   circle: ClosedLoop's AgdWithEightIterations... and DdpWithTwoIterations...
+#   run the same solvers on the same model and task, and the Panda and UR5e
+#   runs the model-defaults path (150 s).
+# The Render tests run without LeakSanitizer: its tracer crashed at the exit
+# of a Render test ("Tracer caught signal 11", with Mesa's EGL threads
+# alive), a failure of the tool, not a leak.
+ASAN_EXCLUDE := ^(Gate|Tune|Frontier|Faults)\.|^RobotsAndTasks/DefaultTask.ClosedLoopTracksItWithoutDiverging/iiwa_
 test-asan: deps
 	@cmake -S . -B $(ASAN_BUILD) $(SANITIZER_FLAGS) \
 	  -DMPC_SANITIZE=address,undefined,float-cast-overflow > /dev/null
 	@$(SANITIZER_ENV) cmake --build $(ASAN_BUILD) -j $(JOBS) --target unit_tests allocation_test
 	$(SANITIZER_ENV) ctest --test-dir $(ASAN_BUILD) -j $(JOBS) --output-on-failure --timeout 1200 \
-	  --label-exclude python --exclude-regex '$(ASAN_EXCLUDE)'
+	  --label-exclude python --exclude-regex '$(ASAN_EXCLUDE)|^Render\.'
+	$(SANITIZER_ENV) ASAN_OPTIONS=detect_leaks=0:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1 \
+	  ctest --test-dir $(ASAN_BUILD) -j $(JOBS) --output-on-failure --timeout 1200 --tests-regex '^Render\.'
 
 # libFuzzer (clang) on each tests/fuzz/NAME_fuzz.cpp (the config, model and
 # trajectory-CSV loaders), FUZZ_S seconds each, new inputs kept in $(FUZZ_BUILD)/corpus,
