@@ -49,7 +49,9 @@ void AugmentedLagrangian::begin(const Ocp& ocp) {
   const ConstraintSet& constraints = ocp.constraints();
   const size_t nodes = ocp.horizon() + 1;
   const int rows = constraints.dim();
-  const bool fits = lambda_.size() == nodes && lambda_[0].size() == rows;
+  // The Jacobian's columns too: another model's OCP may have the same rows.
+  const bool fits = lambda_.size() == nodes && lambda_[0].size() == rows &&
+                    jacobian_.cols() == ocp.nx();
   if (!fits) {
     g_.assign(nodes, Vec::Zero(rows));
     weight_.assign(nodes, Vec::Zero(rows));
@@ -73,6 +75,7 @@ double AugmentedLagrangian::updateWeights() {
     active_[k] = (weight_[k].array() > 0).any();
     sum += (weight_[k].squaredNorm() - lambda_[k].squaredNorm()) / (2 * mu_);
   }
+  penalty_sum_ = sum;
   return sum;
 }
 
@@ -82,17 +85,16 @@ double AugmentedLagrangian::evaluate(const Ocp& ocp, const std::vector<Vec>& xs)
 }
 
 double AugmentedLagrangian::iterationDone(int iteration) {
-  if ((iteration + 1) % s_.update_every == 0) {
-    double violation = 0;
-    for (size_t k = 1; k < g_.size(); ++k) {
-      lambda_[k] = weight_[k];
-      violation = std::max(violation, g_[k].maxCoeff());
-    }
-    if (violation > s_.violation_tolerance &&
-        violation > s_.violation_decrease * previous_violation_)
-      mu_ = std::min(s_.penalty_max, s_.penalty_growth * mu_);
-    previous_violation_ = violation;
+  // Between updates the weights and the penalty are evaluate()'s.
+  if ((iteration + 1) % s_.update_every != 0) return penalty_sum_;
+  double violation = 0;
+  for (size_t k = 1; k < g_.size(); ++k) {
+    lambda_[k] = weight_[k];
+    violation = std::max(violation, g_[k].maxCoeff());
   }
+  if (violation > s_.violation_tolerance && violation > s_.violation_decrease * previous_violation_)
+    mu_ = std::min(s_.penalty_max, s_.penalty_growth * mu_);
+  previous_violation_ = violation;
   return updateWeights();
 }
 

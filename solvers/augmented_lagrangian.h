@@ -78,7 +78,7 @@ class AugmentedLagrangian : public StateGradientHook {
   double penalty() const { return mu_; }
 
  private:
-  double updateWeights();  // w_k from lambda, mu and g; returns sum_k P_k
+  double updateWeights();  // w_k from lambda, mu and g; returns sum_k P_k (and keeps it)
 
   struct Settings {
     double penalty_initial = 100, penalty_max = 1e6, penalty_growth = 10;
@@ -93,7 +93,7 @@ class AugmentedLagrangian : public StateGradientHook {
   std::vector<bool> active_;  // whether weight_[k] has a nonzero entry
   Vec g_trial_;
   Mat jacobian_;
-  double mu_ = 0, previous_violation_ = 0;
+  double mu_ = 0, previous_violation_ = 0, penalty_sum_ = 0;
 };
 
 }  // namespace mpc

@@ -42,6 +42,24 @@ TEST(DdpAl, WithAnInactiveConstraintItsIteratesAreDdpBoxs) {
   for (int k = 0; k < p.ocp.horizon(); ++k) EXPECT_EQ(a.us[k], b.us[k]) << "node " << k;
 }
 
+// One solver object on the iiwa's problem and then on the UR5e's, with the
+// same one row (a plane both violate): the UR5e's solve starts afresh, as a
+// new solver's does (its multipliers and the Jacobian's columns are the
+// iiwa's otherwise).
+TEST(DdpAl, AnotherModelsProblemWithTheSameRowsStartsAfresh) {
+  const std::string plane = "constraints.ee_half_spaces=[{\"normal\": [0, 0, 1], \"offset_m\": -10}]";
+  OpenLoopProblem iiwa = openLoopProblem(loadConfig(test::kWall, {plane}));
+  OpenLoopProblem ur5e = openLoopProblem(
+      loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/ur5e.json", {plane}));
+  auto reused = makeSolver("ddp-al"), fresh = makeSolver("ddp-al");
+  Trajectory a = iiwa.guess;
+  reused->solve(iiwa.ocp, a, Budget{3});
+  Trajectory b = ur5e.guess, c = ur5e.guess;
+  reused->solve(ur5e.ocp, b, Budget{3});
+  fresh->solve(ur5e.ocp, c, Budget{3});
+  for (int k = 0; k < ur5e.ocp.horizon(); ++k) EXPECT_EQ(b.us[k], c.us[k]) << "node " << k;
+}
+
 // L(U) = J(U) + sum_k P_k at the AL's current multipliers and penalty.
 double merit(Ocp& ocp, AugmentedLagrangian& al, const std::vector<Vec>& us) {
   std::vector<Vec> xs(ocp.horizon() + 1);
