@@ -9,6 +9,13 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 option(MPC_WERROR "Treat warnings as errors" OFF)
 option(MPC_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
+# A rebuild after a branch switch or in a second checkout recompiles only what
+# changed when ccache is installed (the Makefile sets CCACHE_BASEDIR, so
+# checkouts in other folders share the cache).
+find_program(MPC_CCACHE ccache)
+if(MPC_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${MPC_CCACHE}")
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(MPC_WERROR)

@@ -12,6 +12,9 @@ DEB_PACKAGES := cmake g++ make git pkg-config libeigen3-dev libmujoco-dev coinor
   libbenchmark-dev nlohmann-json3-dev libgtest-dev libcli11-dev python3-matplotlib parallel \
   libqhull-dev libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg
 PYTHON := /usr/bin/python3
+# ccache (CMakeLists.txt uses it when installed) hashes paths relative to the
+# checkout, so a clone elsewhere reuses the cache.
+export CCACHE_BASEDIR := $(CURDIR)
 
 .PHONY: deps build test test-asan test-slurm fuzz bench reproduce robustness frontier soak gate gate-update clean
 
