@@ -15,18 +15,10 @@
 #include <vector>
 
 #include "harness/config.h"
+#include "harness/controller.h"  // SampledProblem
 #include "solvers/solver.h"
 
 namespace mpc {
-
-// One control cycle's problem: the node targets and weights follow from the
-// task at the cycle time, the initial state is the one measured, the warm
-// start the one the loop's solver had.
-struct SampledProblem {
-  double t_s = 0;
-  Vec x0;
-  Trajectory warm;
-};
 
 // `count` indices evenly spaced over [first, end), starting at first; all of
 // them when the range holds fewer. The problems a run samples.
