@@ -10,10 +10,10 @@
 
 #include "harness/build_info.h"
 #include "harness/calibration.h"
+#include "harness/controller.h"
 #include "harness/plant.h"
 #include "harness/scenario.h"
 #include "solvers/budget.h"
-#include "solvers/registry.h"
 
 namespace mpc {
 
@@ -111,11 +111,11 @@ const double kPilotSampleSpan_s = 2.0;
 
 Simulation simulate(const Config& c, const SimulationRequest& request);
 
-// budget.calibration of an equal_compute run, its count in `iterations`.
+// budget.calibration of an equal_compute run; sets the controller's count.
 // Throws CalibrationDiverged when the pilot diverged before its first sample
 // or the solver diverged on every problem timed.
 nlohmann::json calibrateOnPilot(const Config& c, const SimulationRequest& request,
-                                int& iterations) {
+                                Controller& controller) {
   Config pilot = c;
   pilot.duration_s = std::min(c.duration_s, c.task.start_s + kPilotAfterStart_s);
   pilot.solver.budget.mode = BudgetMode::Iterations;
@@ -134,7 +134,7 @@ nlohmann::json calibrateOnPilot(const Config& c, const SimulationRequest& reques
                               " iterations per cycle) diverged before its first sample: " +
                               run.cause);
   const Calibration calibration = calibrateIterations(c, c.solver, run.problems);
-  iterations = calibration.iterations;
+  controller.setIterations(calibration.iterations);
   nlohmann::json j = toJson(calibration);
   j["pilot"] = {{"iterations", kPilotIterations},
                 {"duration_s", pilot.duration_s},
@@ -143,195 +143,211 @@ nlohmann::json calibrateOnPilot(const Config& c, const SimulationRequest& reques
   return j;
 }
 
-Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) {
-  const ArmModel& arm = *c.arm;  // the OCP's
-  const ArmModel& plant_arm = *c.plant_arm;
-  const mjModel* m = plant_arm.mj();
-  const int nv = arm.nv();
-  const double plant_dt = m->opt.timestep;
-  const long cycles = cycleCount(c.duration_s, plant_dt);
-  const int site = plant_arm.eeSite();
-  const int body = mj_name2id(m, mjOBJ_BODY, c.disturbance.body.c_str());
-
-  Ocp ocp(c.dynamics, c.ocp);
-  auto solver = makeSolver(c.solver.name, c.solver.params);
-  MjDataPtr plant = plant_arm.makeData();
-  mjData* d = plant.get();
-  mju_copy(d->qpos, c.initial_q.data(), nv);
-  mj_forward(m, d);
-
-  Vec x = Vec::Zero(2 * nv);
-  x.head(nv) = c.initial_q;
-  ocp.setInitialState(x);
-  setNodeTargets(ocp, c.task, 0.0);
-  Trajectory traj = Trajectory::constant(ocp, ocp.gravity(c.initial_q));
-
-  Simulation sim;
-  auto diverge = [&](long cycle, const std::string& why) {
-    sim.diverged = true;
-    sim.diverged_at = cycle;
-    sim.cause = why;
-  };
-
-  if (c.solver.warmup_iterations > 0) {
-    Stopwatch clock;
-    const SolveResult& warm =
-        solver->solve(ocp, traj, Budget{c.solver.warmup_iterations, 0, c.solver.warmup_tolerance});
-    sim.warmup = solveJson(warm, clock.us());
-    if (warm.status == SolveStatus::Diverged) diverge(0, "the warm-up solve diverged");
-  } else {
-    sim.warmup = {{"iterations", 0}, {"status", "skipped"}};
+// The steps of a simulation, in the order of a cycle: the warm-up and the
+// budget before the loop; per cycle sensing, the controller's update,
+// actuation, recording and the plant's step.
+class Loop {
+ public:
+  Loop(const Config& c, const SimulationRequest& request)
+      : c_(c),
+        request_(request),
+        m_(c.plant_arm->mj()),
+        nv_(c.arm->nv()),
+        site_(c.plant_arm->eeSite()),
+        body_(mj_name2id(m_, mjOBJ_BODY, c.disturbance.body.c_str())),
+        controller_(c),
+        plant_(c.plant_arm->makeData()),
+        x_(Vec::Zero(2 * nv_)),
+        u_(nv_),
+        lower_(c.arm->torqueLower()),
+        upper_(c.arm->torqueUpper()),
+        plant_state_(c.dynamics->createData()),
+        progress_(request.progress, request.label, c.duration_s) {
+    mju_copy(plant_->qpos, c.initial_q.data(), nv_);
+    mj_forward(m_, plant_.get());
+    x_.head(nv_) = c.initial_q;
   }
 
-  const BudgetConfig& b = c.solver.budget;
-  Budget budget{b.iterations, 0, b.tolerance};
-  double deadline_us = plant_dt * 1e6;
-  sim.budget = {{"mode", toString(b.mode)}, {"tolerance", b.tolerance}};
-  if (b.mode == BudgetMode::WallClock) budget.wall_us = deadline_us = b.wall_us;
-  if (b.mode == BudgetMode::EqualCompute) {
-    deadline_us = b.wall_us;
-    if (request.calibrated_iterations > 0) {
-      budget.iterations = request.calibrated_iterations;
-    } else if (!sim.diverged) {
-      try {
-        sim.budget["calibration"] = calibrateOnPilot(c, request, budget.iterations);
-      } catch (const CalibrationDiverged& e) {
-        diverge(0, e.what());
-        budget.iterations = 0;  // no count was fitted
+  Simulation run() {
+    warmUp();
+    setBudget();
+    // What the solver sees of the plant and what the plant gets of its
+    // torques (exact and at once by default). Until the first command
+    // arrives the plant holds the one computed before the loop, from x0.
+    Sensor sensor(c_.plant, x_);
+    Actuator actuator(c_.plant, controller_.delivered().cwiseMax(lower_).cwiseMin(upper_), lower_,
+                      upper_);
+    reserve();
+    const double dt = m_->opt.timestep;
+    const long cycles = cycleCount(c_.duration_s, dt);
+    for (long i = 0; i < cycles && !sim_.diverged; ++i) {
+      const double t = i * dt;
+      const Vec& measured = sense(sensor);
+      sample(i, t, measured);
+      const Vec& command = controller_.update(t, measured);
+      const SolveResult& result = controller_.lastSolve();
+      ++status_counts_[static_cast<int>(result.status)];
+      if (result.status == SolveStatus::Diverged) {
+        diverge(i, "the solver returned status diverged");
+        break;
+      }
+      if (!command.allFinite()) {
+        diverge(i, "the torque is not finite");
+        break;
+      }
+      CycleRecord& r = request_.keep_records ? sim_.records.emplace_back() : unkept_;
+      const Vec& applied = actuate(command, actuator, r);
+      record(t, applied, r);
+      step(i, applied, r.force_n);
+      ++sim_.cycles;
+      if (request_.on_cycle) request_.on_cycle(r);
+      progress_.update(t + dt);
+    }
+    sim_.problems.resize(next_sample_);
+    for (int s = 0; s < static_cast<int>(status_counts_.size()); ++s)
+      if (status_counts_[s] > 0)
+        sim_.status_counts[toString(static_cast<SolveStatus>(s))] = status_counts_[s];
+    sim_.feedback_used = controller_.feedbackUsed();
+    return std::move(sim_);
+  }
+
+ private:
+  void diverge(long cycle, const std::string& why) {
+    sim_.diverged = true;
+    sim_.diverged_at = cycle;
+    sim_.cause = why;
+  }
+
+  // The controller from the arm at rest where it starts, converged on the
+  // first cycle's problem (unless solver.warmup_iterations is 0).
+  void warmUp() {
+    const SolveResult* warm = controller_.reset(x_);
+    if (!warm) {
+      sim_.warmup = {{"iterations", 0}, {"status", "skipped"}};
+      return;
+    }
+    sim_.warmup = solveJson(*warm, controller_.solveUs());
+    if (warm->status == SolveStatus::Diverged) diverge(0, "the warm-up solve diverged");
+  }
+
+  // The per-cycle budget as the metrics file reports it; equal_compute's
+  // count calibrated on a pilot here, or the one the request carries.
+  void setBudget() {
+    const BudgetConfig& b = c_.solver.budget;
+    sim_.budget = {{"mode", toString(b.mode)}, {"tolerance", b.tolerance}};
+    if (b.mode == BudgetMode::EqualCompute) {
+      if (request_.calibrated_iterations > 0) {
+        controller_.setIterations(request_.calibrated_iterations);
+      } else if (!sim_.diverged) {
+        try {
+          sim_.budget["calibration"] = calibrateOnPilot(c_, request_, controller_);
+        } catch (const CalibrationDiverged& e) {
+          diverge(0, e.what());  // no count was fitted: the budget's stays 0
+        }
       }
     }
+    if (b.mode != BudgetMode::Iterations) sim_.budget["wall_us"] = b.wall_us;
+    sim_.budget["iterations"] = sim_.cycle_iterations = controller_.budget().iterations;
+    sim_.budget["deadline_us"] = controller_.deadlineUs();
   }
-  if (b.mode != BudgetMode::Iterations) sim.budget["wall_us"] = b.wall_us;
-  sim.budget["iterations"] = sim.cycle_iterations = budget.iterations;
-  sim.budget["deadline_us"] = deadline_us;
 
-  // The latest solution delivered to the plant: the current one when its
-  // solve met the deadline, else the one before (see configs/README.md).
-  Vec delivered_u0 = traj.us[0], delivered_x0 = traj.xs[0];
-  Mat delivered_K = Mat::Zero(nv, 2 * nv);
-  bool delivered_has_gains = false;
-  auto deliver = [&] {
-    delivered_u0 = traj.us[0];
-    delivered_x0 = traj.xs[0];
-    const std::vector<Mat>& gains = solver->feedbackGains();
-    delivered_has_gains = c.solver.feedback && !gains.empty();
-    if (delivered_has_gains) delivered_K = gains[0];
-    sim.feedback_used = sim.feedback_used || delivered_has_gains;
-  };
-  deliver();
-
-  Vec u(nv), dx(2 * nv);
-  const Vec& lower = arm.torqueLower();
-  const Vec& upper = arm.torqueUpper();
-  // What the solver sees of the plant and what the plant gets of its torques
-  // (exact and at once by default). Until the first command arrives the
-  // plant holds the one computed before the loop, from x0.
-  Sensor sensor(c.plant, x);
-  Actuator actuator(c.plant, delivered_u0.cwiseMax(lower).cwiseMin(upper), lower, upper);
-  // Both timed modes deliver a late solve's solution a cycle late, as a
-  // real-time driver would (configs/README.md, deadlines).
-  const bool timed = b.mode != BudgetMode::Iterations;
-  std::array<long, 5> status_counts{};
-  if (request.keep_records) {
-    sim.records.reserve(cycles);
-    sim.torques_nm.reserve(cycles * nv);
-    sim.positions_rad.reserve(cycles * nv);
+  void reserve() {
+    const long cycles = cycleCount(c_.duration_s, m_->opt.timestep);
+    if (request_.keep_records) {
+      sim_.records.reserve(cycles);
+      sim_.torques_nm.reserve(cycles * nv_);
+      sim_.positions_rad.reserve(cycles * nv_);
+      sim_.violations.reserve(cycles * controller_.ocp().constraints().families().size());
+    }
+    // Sized before the loop, so that a sampled cycle copies into storage it has.
+    sim_.problems.assign(request_.sample_cycles.size(), {0, x_, controller_.trajectory()});
+    g_.resize(controller_.ocp().constraints().dim());
   }
-  CycleRecord unkept;  // the record of a cycle when none are kept
-  // Sized before the loop, so that a sampled cycle copies into storage it has.
-  sim.problems.assign(request.sample_cycles.size(), {0, x, traj});
-  // The constraints at the plant's state: its q, v and site position.
-  const ConstraintSet& constraints = ocp.constraints();
-  const auto plant_state = c.dynamics->createData();
-  Vec g(constraints.dim());
-  if (request.keep_records) sim.violations.reserve(cycles * constraints.families().size());
-  size_t next_sample = 0;
-  Progress progress(request.progress, request.label, c.duration_s);
 
-  for (long i = 0; i < cycles && !sim.diverged; ++i) {
-    const double t = i * plant_dt;
-    // Step 1 computes the kinematics at the current state (the site position
-    // the error is measured at); step 2 integrates with the new ctrl.
-    mj_step1(m, d);
-    x.head(nv) = Eigen::Map<const Vec>(d->qpos, nv);
-    x.tail(nv) = Eigen::Map<const Vec>(d->qvel, nv);
-    const Vec& measured = sensor.measure(x);
-    ocp.setInitialState(measured);
-    setNodeTargets(ocp, c.task, t);
-    if (next_sample < request.sample_cycles.size() &&
-        request.sample_cycles[next_sample] == static_cast<size_t>(i)) {
-      SampledProblem& p = sim.problems[next_sample++];
-      p.t_s = t;
-      p.x0 = measured;
-      p.warm = traj;
-    }
+  // Step 1 computes the kinematics at the current state (the site position
+  // the error is measured at); the sensor gives the state the controller reads.
+  const Vec& sense(Sensor& sensor) {
+    mj_step1(m_, plant_.get());
+    x_.head(nv_) = Eigen::Map<const Vec>(plant_->qpos, nv_);
+    x_.tail(nv_) = Eigen::Map<const Vec>(plant_->qvel, nv_);
+    return sensor.measure(x_);
+  }
 
-    Stopwatch clock;
-    const SolveResult& result = solver->solve(ocp, traj, budget);
-    const double solve_us = clock.us();
-    ++status_counts[static_cast<int>(result.status)];
-    if (result.status == SolveStatus::Diverged) {
-      diverge(i, "the solver returned status diverged");
-      break;
-    }
-    const bool late = timed && solve_us > deadline_us;
-    if (!late) deliver();
-    u = delivered_u0;
-    if (delivered_has_gains) {
-      dx = measured - delivered_x0;
-      u.noalias() += delivered_K * dx;
-    }
-    if (late) deliver();
-    if (!u.allFinite()) {
-      diverge(i, "the torque is not finite");
-      break;
-    }
-    const double torque_violation = boundViolation(ocp.controlBounds(), u);
-    bool saturated = false;
-    for (int j = 0; j < nv; ++j) {
-      const double clamped = std::clamp(u[j], lower[j], upper[j]);
-      saturated = saturated || clamped != u[j];
-      u[j] = clamped;
-    }
-    const Vec& applied = actuator.apply(u);
+  // The cycle's problem when it is one of those asked for: the measured state
+  // and the warm start its solve starts from.
+  void sample(long i, double t, const Vec& measured) {
+    if (next_sample_ >= request_.sample_cycles.size() ||
+        request_.sample_cycles[next_sample_] != static_cast<size_t>(i))
+      return;
+    SampledProblem& p = sim_.problems[next_sample_++];
+    p.t_s = t;
+    p.x0 = measured;
+    p.warm = controller_.trajectory();
+  }
 
-    CycleRecord& r = request.keep_records ? sim.records.emplace_back() : unkept;
+  // The command clamped to the motors' limits (the record's torque violation
+  // is of the command itself, against the OCP's bounds), then the actuator's.
+  const Vec& actuate(const Vec& command, Actuator& actuator, CycleRecord& r) {
+    u_ = command;
+    r.torque_violation_nm = boundViolation(controller_.ocp().controlBounds(), u_);
+    r.saturated = false;
+    for (int j = 0; j < nv_; ++j) {
+      const double clamped = std::clamp(u_[j], lower_[j], upper_[j]);
+      r.saturated = r.saturated || clamped != u_[j];
+      u_[j] = clamped;
+    }
+    return actuator.apply(u_);
+  }
+
+  void record(double t, const Vec& applied, CycleRecord& r) {
     r.t_s = t;
-    r.target_m = targetAt(c.task, t);
-    r.ee_m = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
+    r.target_m = targetAt(c_.task, t);
+    r.ee_m = Eigen::Map<const Eigen::Vector3d>(plant_->site_xpos + 3 * site_);
     r.tracking_error_mm = 1000 * (r.ee_m - r.target_m).norm();
-    r.cost =
-        ocp.runningTerms(x, applied, r.target_m, runningTrackingWeight(c.ocp.weights, c.task, t));
-    r.solve_time_us = solve_us;
-    r.iterations = result.iterations;
-    r.force_n = pushForceAt(c.disturbance, t);
-    r.deadline_miss = solve_us > deadline_us;
-    r.saturated = saturated;
-    r.torque_violation_nm = torque_violation;
-    if (request.keep_records) {
-      sim.torques_nm.insert(sim.torques_nm.end(), applied.data(), applied.data() + nv);
-      sim.positions_rad.insert(sim.positions_rad.end(), x.data(), x.data() + nv);
-      if (!constraints.empty()) {
-        plant_state->ee_pos = r.ee_m;
-        constraints.calc(*plant_state, x, g);
-        for (const ConstraintSet::Family& f : constraints.families())
-          sim.violations.push_back(violation(g, f.row, f.residual->dim()));
-      }
-    }
-
-    mju_copy(d->ctrl, applied.data(), nv);
-    mju_copy3(d->xfrc_applied + 6 * body, r.force_n.data());
-    mj_step2(m, d);
-    if (plantDiverged(d, nv)) diverge(i, "the plant's state went bad (MuJoCo reset it)");
-    ++sim.cycles;
-    if (request.on_cycle) request.on_cycle(r);
-    progress.update(t + plant_dt);
+    r.cost = controller_.runningCost(t, x_, applied);
+    r.solve_time_us = controller_.solveUs();
+    r.iterations = controller_.lastSolve().iterations;
+    r.force_n = pushForceAt(c_.disturbance, t);
+    r.deadline_miss = controller_.missedDeadline();
+    if (!request_.keep_records) return;
+    sim_.torques_nm.insert(sim_.torques_nm.end(), applied.data(), applied.data() + nv_);
+    sim_.positions_rad.insert(sim_.positions_rad.end(), x_.data(), x_.data() + nv_);
+    // The constraints at the plant's state: its q, v and site position.
+    const ConstraintSet& constraints = controller_.ocp().constraints();
+    if (constraints.empty()) return;
+    plant_state_->ee_pos = r.ee_m;
+    constraints.calc(*plant_state_, x_, g_);
+    for (const ConstraintSet::Family& f : constraints.families())
+      sim_.violations.push_back(violation(g_, f.row, f.residual->dim()));
   }
-  sim.problems.resize(next_sample);
-  for (int s = 0; s < static_cast<int>(status_counts.size()); ++s)
-    if (status_counts[s] > 0)
-      sim.status_counts[toString(static_cast<SolveStatus>(s))] = status_counts[s];
-  return sim;
+
+  // Step 2 integrates with the applied torque and the push.
+  void step(long i, const Vec& applied, const Eigen::Vector3d& force_n) {
+    mju_copy(plant_->ctrl, applied.data(), nv_);
+    mju_copy3(plant_->xfrc_applied + 6 * body_, force_n.data());
+    mj_step2(m_, plant_.get());
+    if (plantDiverged(plant_.get(), nv_)) diverge(i, "the plant's state went bad (MuJoCo reset it)");
+  }
+
+  const Config& c_;
+  const SimulationRequest& request_;
+  const mjModel* m_;
+  const int nv_, site_, body_;
+  Controller controller_;
+  MjDataPtr plant_;
+  Vec x_, u_;  // the plant's state, the clamped command
+  const Vec &lower_, &upper_;  // the motors' limits
+  const std::unique_ptr<DynamicsData> plant_state_;  // for the constraints at the plant's state
+  Vec g_;
+  Progress progress_;
+  Simulation sim_;
+  CycleRecord unkept_;  // the record of a cycle when none are kept
+  std::array<long, 5> status_counts_{};
+  size_t next_sample_ = 0;
+};
+
+Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) {
+  return Loop(c, request).run();
 }
 
 // A MuJoCo error (say its stack overflows in a pile of contacts) is the
