@@ -6,9 +6,6 @@
 #include <stdexcept>
 
 #include "harness/metrics.h"
-#include "harness/scenario.h"
-#include "solvers/budget.h"
-#include "solvers/registry.h"
 
 namespace mpc {
 
@@ -55,8 +52,7 @@ std::vector<size_t> evenlySpaced(size_t first, size_t end, size_t count) {
 ProblemTimings timeProblems(const Config& c, const SolverConfig& config,
                             const std::vector<SampledProblem>& problems) {
   ProblemTimings out;
-  Ocp ocp(c.dynamics, c.ocp);
-  auto solver = makeSolver(config.name, config.params);
+  Controller controller(c, config);
   const size_t n = problems.size();
   std::vector<std::vector<double>> small(n), large(n);
   std::vector<std::string> stopped(n);  // why a problem's timed solve stopped early
@@ -68,14 +64,10 @@ ProblemTimings timeProblems(const Config& c, const SolverConfig& config,
     for (size_t i = 0; i < n; ++i) {
       if (!stopped[i].empty()) continue;
       const SampledProblem& p = problems[i];
-      ocp.setInitialState(p.x0);
-      setNodeTargets(ocp, c.task, p.t_s);
       for (int k : {out.small_iterations, out.large_iterations}) {
-        Trajectory t = p.warm;
-        solver->reset();
-        Stopwatch clock;
-        const SolveResult& result = solver->solve(ocp, t, Budget{k, 0, 0});
-        const double us = clock.us();
+        controller.pose(p);
+        const SolveResult& result = controller.solve(Budget{k, 0, 0});
+        const double us = controller.solveUs();
         if (result.iterations != k) {
           std::ostringstream why;
           why << toString(result.status) << " after " << result.iterations << " of " << k

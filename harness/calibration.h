@@ -41,9 +41,10 @@ struct ProblemTimings {
 };
 
 // Each timed solve runs from a reset solver state and the problem's warm
-// start, on an OCP of its own, so that neither the caller's solver nor the
-// order of the problems changes what is timed. Each round times every
-// problem once; a problem is skipped from its first solve that stops early.
+// start (Controller::pose), on a controller of its own, so that neither the
+// caller's solver nor the order of the problems changes what is timed. Each
+// round times every problem once; a problem is skipped from its first solve
+// that stops early.
 ProblemTimings timeProblems(const Config& config, const SolverConfig& solver,
                             const std::vector<SampledProblem>& problems);
 

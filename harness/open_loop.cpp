@@ -5,6 +5,7 @@
 
 #include "harness/build_info.h"
 #include "harness/calibration.h"
+#include "harness/controller.h"
 #include "harness/metrics.h"
 #include "harness/scenario.h"
 #include "solvers/registry.h"
@@ -35,39 +36,38 @@ nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& s
       throw InputError("--solvers: '" + solvers[i] + "' is listed twice");
   }
 
-  OpenLoopProblem problem = openLoopProblem(c);
-  const double t0 = problem.t0_s;
-  Ocp& ocp = problem.ocp;
-  const Trajectory& guess = problem.guess;
+  // Every solver from the same problem: each solve is a controller's, posed
+  // as a calibration's timed solve is (Controller::pose, from a reset
+  // solver state), under the budget a closed-loop cycle would have.
+  const OpenLoopProblem problem = openLoopProblem(c);
+  const SampledProblem posed{problem.t0_s, problem.ocp.initialState(), problem.guess};
 
-  nlohmann::json out = {{"t0_s", t0}, {"config", toJson(c)}, {"build", buildInfo()}};
+  nlohmann::json out = {{"t0_s", posed.t_s}, {"config", toJson(c)}, {"build", buildInfo()}};
   const BudgetConfig& b = c.solver.budget;
   for (const std::string& name : solvers) {
     SolverConfig sc = c.solver;
     sc.name = name;
     sc.params = name == c.solver.name ? c.solver.params : nlohmann::json::object();
-    Budget budget{b.iterations, b.mode == BudgetMode::WallClock ? b.wall_us : 0, b.tolerance};
+    Controller controller(c, sc);
     nlohmann::json budget_json = {{"mode", toString(b.mode)}, {"tolerance", b.tolerance}};
     if (b.mode != BudgetMode::Iterations) budget_json["wall_us"] = b.wall_us;
     std::string divergence;
     if (b.mode == BudgetMode::EqualCompute) {
       try {
-        const Calibration calibration =
-            calibrateIterations(c, sc, {{t0, ocp.initialState(), guess}});
-        budget.iterations = calibration.iterations;
+        const Calibration calibration = calibrateIterations(c, sc, {posed});
+        controller.setIterations(calibration.iterations);
         budget_json["calibration"] = toJson(calibration);
       } catch (const CalibrationDiverged& e) {
         divergence = e.what();
       }
     }
 
-    auto solver = makeSolver(name, sc.params);
-    Trajectory t = guess;
     // A solver that diverged in its calibration is not solved: no iterations, no costs.
     SolveResult r;
     if (divergence.empty()) {
-      budget_json["iterations"] = budget.iterations;
-      r = solver->solve(ocp, t, budget);
+      budget_json["iterations"] = controller.budget().iterations;
+      controller.pose(posed);
+      r = controller.solve(controller.budget());
     } else {
       r.status = SolveStatus::Diverged;
       r.initial_cost = r.cost = r.grad_norm = std::numeric_limits<double>::quiet_NaN();
@@ -81,7 +81,7 @@ nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& s
         {"iterations", iterations},           {"initial_cost", finiteOrNull(r.initial_cost)},
         {"final_cost", finiteOrNull(r.cost)}, {"final_grad_norm", finiteOrNull(r.grad_norm)},
         {"status", toString(r.status)},       {"elapsed_us", r.elapsed_us},
-        {"params", solver->parameters()},     {"budget", budget_json}};
+        {"params", controller.solver().parameters()},     {"budget", budget_json}};
     if (!divergence.empty()) out[name]["divergence"] = divergence;
   }
   return out;
