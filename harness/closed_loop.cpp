@@ -326,7 +326,8 @@ class Loop {
     mju_copy(plant_->ctrl, applied.data(), nv_);
     mju_copy3(plant_->xfrc_applied + 6 * body_, force_n.data());
     mj_step2(m_, plant_.get());
-    if (plantDiverged(plant_.get(), nv_)) diverge(i, "the plant's state went bad (MuJoCo reset it)");
+    if (plantDiverged(plant_.get(), nv_))
+      diverge(i, "the plant's state went bad (MuJoCo reset it)");
   }
 
   const Config& c_;
