@@ -63,7 +63,7 @@ file(GLOB PROBLEM_SOURCES CONFIGURE_DEPENDS problems/*.cpp problems/costs/*.cpp
   problems/constraints/*.cpp)
 add_library(mpc_problems STATIC ${PROBLEM_SOURCES})
 target_include_directories(mpc_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mpc_problems PUBLIC Eigen3::Eigen mujoco::mujoco)
+target_link_libraries(mpc_problems PUBLIC Eigen3::Eigen mujoco::mujoco nlohmann_json::nlohmann_json)
 
 file(GLOB SOLVER_SOURCES CONFIGURE_DEPENDS solvers/*.cpp)
 add_library(mpc_solvers STATIC ${SOLVER_SOURCES})

@@ -300,8 +300,7 @@ Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) 
     r.target_m = targetAt(c.task, t);
     r.ee_m = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site);
     r.tracking_error_mm = 1000 * (r.ee_m - r.target_m).norm();
-    r.cost =
-        ocp.runningTerms(x, applied, r.target_m, runningTrackingWeight(c.ocp.weights, c.task, t));
+    r.cost = ocp.runningTerms(x, applied);
     r.solve_time_us = solve_us;
     r.iterations = result.iterations;
     r.force_n = pushForceAt(c.disturbance, t);

@@ -9,6 +9,7 @@
 #include "harness/open_loop.h"
 #include "harness/output.h"
 #include "harness/tasks/registry.h"
+#include "problems/costs/terms.h"
 #include "solvers/registry.h"
 
 namespace mpc {
@@ -35,8 +36,8 @@ RunOutput runCommand(const std::string& config_path, const std::vector<std::stri
   run.metrics["time_series"] = std::filesystem::path(result.time_series_path).filename().string();
   // The CSV first: a metrics file that exists always has its time series.
   writeFilesAtomically({{result.time_series_path,
-                         timeSeriesCsv(run.cycles, run.torques_nm, run.positions_rad,
-                                       config.arm->nv())},
+                         timeSeriesCsv(run.cycles, config.ocp.costs, run.torques_nm,
+                                       run.positions_rad, config.arm->nv())},
                         {result.metrics_path, run.metrics.dump(2) + "\n"}});
   result.metrics = std::move(run.metrics);
   return result;
@@ -78,6 +79,8 @@ std::string listText() {
   for (const auto& n : taskTypeNames()) text += " " + n;
   text += "\nproviders:";
   for (const char* n : kDynamicsProviderNames) text += std::string(" ") + n;
+  text += "\ncost terms (ocp.costs[].type):";
+  for (const auto& n : termTypes().names()) text += " " + n;
   // The models are the files themselves, so a model added there is listed
   // without a name table to keep in step (a config names one by path).
   std::vector<std::string> models;

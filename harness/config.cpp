@@ -7,11 +7,12 @@
 #include <limits>
 #include <sstream>
 
-#include "harness/config_keys.h"
+#include "problems/keys.h"
 #include "harness/model_defaults.h"
 #include "harness/plant.h"
 #include "problems/constraints/state_bounds.h"
-#include "solvers/params.h"
+#include "problems/costs/terms.h"
+#include "problems/params.h"
 #include "solvers/registry.h"
 
 namespace mpc {
@@ -173,13 +174,11 @@ void parseModel(Params& p, const std::string& base_dir, Config& c) {
   }
 }
 
-void parseOcp(Params& p, Config& c) {
-  Params o = p.object("ocp");
-  OcpSettings& s = c.ocp;
-  s.horizon = o.integer("horizon", s.horizon, 1, 1000);
-  s.dt_s = positive(o, "dt_s", s.dt_s, 1.0);
+// ocp.weights, the paper's terms (problems/costs/paper_terms.h), every
+// weight resolved.
+CostWeights parsePaperWeights(Params& o, const Config& c) {
   Params w = o.object("weights");
-  CostWeights& cw = s.weights;
+  CostWeights cw;
   cw.ee_tracking = w.number("ee_tracking", cw.ee_tracking, 0, kInf);
   cw.ee_tracking_terminal = w.number("ee_tracking_terminal", cw.ee_tracking_terminal, 0, kInf);
   cw.ee_reaching = w.number("ee_reaching", cw.ee_reaching, 0, kInf);
@@ -192,14 +191,8 @@ void parseOcp(Params& p, Config& c) {
   cw.ee_orientation = w.number("ee_orientation", cw.ee_orientation, 0, kInf);
   const int nv = c.arm->nv();
   if (!w.has("state_w")) fail(w.keyPath("state_w"), noModelDefault(c));
-  cw.state_w = vector(w, "state_w", Vec(), 2 * nv);
-  cw.torque_w = vector(w, "torque_w", Vec::Ones(nv), nv);
-  for (int i = 0; i < 2 * nv; ++i)
-    if (!(cw.state_w[i] >= 0))
-      fail(w.keyPath("state_w") + "[" + std::to_string(i) + "]", "must be >= 0");
-  for (int i = 0; i < nv; ++i)
-    if (!(cw.torque_w[i] >= 0))
-      fail(w.keyPath("torque_w") + "[" + std::to_string(i) + "]", "must be >= 0");
+  cw.state_w = keys::nonNegativeVector(w, "state_w", Vec(), 2 * nv);
+  cw.torque_w = keys::nonNegativeVector(w, "torque_w", Vec::Ones(nv), nv);
   w.finish();
   // [w, x, y, z], of unit norm within 1e-6 (then normalised to it).
   const Vec q = vector(o, "ee_orientation_ref", Vec(), 4);
@@ -208,10 +201,60 @@ void parseOcp(Params& p, Config& c) {
       fail(o.keyPath("ee_orientation_ref"),
            "must be a unit quaternion [w, x, y, z] (norm within 1e-6 of 1, got " +
                show(q.norm()) + ")");
-    s.ee_orientation_ref = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+    cw.ee_orientation_ref = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+  }
+  cw.ee_reaching_terminal = cw.ee_reaching_terminal.value_or(10 * c.ocp.dt_s);
+  cw.state_reg_terminal = cw.state_reg_terminal.value_or(cw.state_reg * c.ocp.dt_s);
+  return cw;
+}
+
+// ocp.costs, the open list: beside it ocp.weights may give only the model's
+// scales state_w and torque_w (a model's defaults file does), which the
+// entries default to.
+std::vector<Cost> parseCostList(Params& o, const Config& c) {
+  const int nv = c.arm->nv();
+  const nlohmann::json& weights = o.raw("weights");
+  Vec state_w, torque_w;
+  if (!weights.is_null()) {
+    Params w(weights, o.keyPath("weights"));
+    for (const auto& item : weights.items())
+      if (item.key() != "state_w" && item.key() != "torque_w")
+        fail(w.keyPath(item.key()), "with ocp.costs, each term's weight is its entry's (e.g. "
+                                    "{\"type\": \"ee_position\", \"weight\": 30})");
+    state_w = keys::nonNegativeVector(w, "state_w", Vec(), 2 * nv);
+    torque_w = keys::nonNegativeVector(w, "torque_w", Vec::Ones(nv), nv);
+  }
+  if (o.has("ee_orientation_ref"))
+    fail(o.keyPath("ee_orientation_ref"),
+         "with ocp.costs, it is the ee_orientation entry's reference");
+  const nlohmann::json& list = o.raw("costs");
+  if (!list.is_array())
+    fail(o.keyPath("costs"), "must be an array of terms, each {\"type\": ..., \"weight\": ...} (got " +
+                                 list.dump() + ")");
+  const TermContext context{*c.dynamics, c.ocp.x_ref, c.ocp.dt_s, state_w, torque_w};
+  std::vector<Cost> terms;
+  for (size_t i = 0; i < list.size(); ++i) {
+    Params entry(list[i], o.keyPath("costs") + "[" + std::to_string(i) + "]");
+    terms.push_back(parseTerm(entry, context));
+  }
+  checkTermList(terms);
+  return terms;
+}
+
+// After initial_q: the terms regularise towards x_ref.
+void parseOcp(Params& p, Config& c) {
+  Params o = p.object("ocp");
+  OcpSettings& s = c.ocp;
+  s.horizon = o.integer("horizon", s.horizon, 1, 1000);
+  s.dt_s = positive(o, "dt_s", s.dt_s, 1.0);
+  if (o.has("costs")) {
+    s.costs = parseCostList(o, c);
+  } else {
+    c.paper_weights = parsePaperWeights(o, c);
+    const Vec none;
+    s.costs = paperTerms(*c.paper_weights, {*c.dynamics, s.x_ref, s.dt_s, none, none});
   }
   o.finish();
-  resolveDerivedWeights(s);
 }
 
 // constraints.torque: the OCP's control bounds, the model's ctrlrange or per
@@ -512,9 +555,9 @@ Config parseConfig(const nlohmann::json& config_doc, const std::string& base_dir
     c.scenario = oneOf(p, "scenario", c.scenario, kScenarioNames, "scenario");
     c.duration_s = positive(p, "duration_s", c.duration_s, 3600);
     parseModel(p, base_dir, c);
+    parseInitialQ(p, c);
     parseOcp(p, c);
     parseConstraints(p, c);
-    parseInitialQ(p, c);
     parseTask(p, base_dir, c);
     parseDisturbance(p, c);
     parseSolver(p, c);
@@ -541,8 +584,26 @@ nlohmann::json constraintsJson(const Config& c) {
 }
 
 // The resolved config but for ocp.ee_orientation_ref, which toJson adds when set.
+// The term list as the config spelled it: the paper's weights, or the list.
+nlohmann::json costsJson(const Config& c) {
+  if (const auto& w = c.paper_weights)
+    return {{"weights",
+             {{"ee_tracking", w->ee_tracking},
+              {"ee_tracking_terminal", w->ee_tracking_terminal},
+              {"ee_reaching", w->ee_reaching},
+              {"ee_reaching_terminal", w->ee_reaching_terminal.value()},
+              {"state_reg", w->state_reg},
+              {"state_reg_terminal", w->state_reg_terminal.value()},
+              {"torque_reg", w->torque_reg},
+              {"state_w", toJson(w->state_w)},
+              {"torque_w", toJson(w->torque_w)},
+              {"ee_orientation", w->ee_orientation}}}};
+  nlohmann::json list = nlohmann::json::array();
+  for (const Cost& term : c.ocp.costs) list.push_back(toJson(term));
+  return {{"costs", list}};
+}
+
 nlohmann::json keysWithValues(const Config& c) {
-  const CostWeights& w = c.ocp.weights;
   nlohmann::json pushes = nlohmann::json::array();
   for (const Push& p : c.disturbance.pushes)
     pushes.push_back(
@@ -554,20 +615,7 @@ nlohmann::json keysWithValues(const Config& c) {
           {"model", c.model},
           {"ee_site", c.ee_site},
           {"provider", c.provider},
-          {"ocp",
-           {{"horizon", c.ocp.horizon},
-            {"dt_s", c.ocp.dt_s},
-            {"weights",
-             {{"ee_tracking", w.ee_tracking},
-              {"ee_tracking_terminal", w.ee_tracking_terminal},
-              {"ee_reaching", w.ee_reaching},
-              {"ee_reaching_terminal", w.ee_reaching_terminal.value()},
-              {"state_reg", w.state_reg},
-              {"state_reg_terminal", w.state_reg_terminal.value()},
-              {"torque_reg", w.torque_reg},
-              {"state_w", toJson(w.state_w)},
-              {"torque_w", toJson(w.torque_w)},
-              {"ee_orientation", w.ee_orientation}}}}},
+          {"ocp", {{"horizon", c.ocp.horizon}, {"dt_s", c.ocp.dt_s}}},
           {"constraints", constraintsJson(c)},
           {"initial_q", toJson(c.initial_q)},
           {"task",
@@ -604,6 +652,7 @@ nlohmann::json keysWithValues(const Config& c) {
             {"seed", c.plant.seed},
             {"timestep_s", c.plant.timestep_s}}}};
   j["task"].update(c.task.motion->keys());
+  j["ocp"].update(costsJson(c));
   return j;
 }
 }  // namespace
@@ -612,8 +661,9 @@ nlohmann::json toJson(const Config& c) {
   nlohmann::json json = keysWithValues(c);
   // Only when set: unset it is the site's orientation at x_ref, and a config
   // may not spell a default as null.
-  if (const auto& q = c.ocp.ee_orientation_ref)
-    json["ocp"]["ee_orientation_ref"] = {q->w(), q->x(), q->y(), q->z()};
+  if (c.paper_weights)
+    if (const auto& q = c.paper_weights->ee_orientation_ref)
+      json["ocp"]["ee_orientation_ref"] = {q->w(), q->x(), q->y(), q->z()};
   return json;
 }
 

@@ -105,7 +105,10 @@ struct Config {
   std::string model;  // resolved path
   std::string ee_site = "ee";  // the tracked site of the model
   std::string provider = "analytic";
-  OcpSettings ocp;  // weights and x_ref resolved to full vectors
+  OcpSettings ocp;  // the term list and x_ref resolved
+  // The paper's weights when the config gave its terms so (ocp.weights; the
+  // metrics echo that spelling), every weight resolved; unset for ocp.costs.
+  std::optional<CostWeights> paper_weights;
   Vec initial_q;
   TaskConfig task;
   DisturbanceConfig disturbance;

@@ -175,16 +175,15 @@ nlohmann::json cycleMetrics(const Config& config, const std::vector<CycleRecord>
   const size_t from = std::min(cycleAt(config.task.score_from_s, dt), cycles.size());
   const size_t to = std::min(cycleAt(score_to_s, dt), cycles.size());
 
-  std::vector<double> error, total, ee, state, torque, orientation, torque_violation;
+  const std::vector<Cost>& terms = config.ocp.costs;
+  std::vector<double> error, total, torque_violation;
+  std::vector<std::vector<double>> term_values(terms.size());
   for (size_t i = from; i < to; ++i) {
     const CycleRecord& c = cycles[i];
     torque_violation.push_back(c.torque_violation_nm);
     error.push_back(c.tracking_error_mm);
     total.push_back(c.cost.total());
-    ee.push_back(c.cost[kEeTracking]);
-    state.push_back(c.cost[kStateReg]);
-    torque.push_back(c.cost[kTorqueReg]);
-    orientation.push_back(c.cost[kEeOrientation]);
+    for (size_t j = 0; j < terms.size(); ++j) term_values[j].push_back(c.cost[j]);
   }
   std::vector<double> solve_us, iterations;
   size_t misses = 0, saturated = 0;
@@ -206,11 +205,7 @@ nlohmann::json cycleMetrics(const Config& config, const std::vector<CycleRecord>
        {{"rms", finiteOrNull(rms(error))},
         {"p95", finiteOrNull(percentile(error_sorted, 0.95))},
         {"max", finiteOrNull(percentile(error_sorted, 1.0))}}},
-      {"running_cost",
-       {{"mean", finiteOrNull(mean(total))},
-        {"ee_tracking", finiteOrNull(mean(ee))},
-        {"state_reg", finiteOrNull(mean(state))},
-        {"torque_reg", finiteOrNull(mean(torque))}}},
+      {"running_cost", {{"mean", finiteOrNull(mean(total))}}},
       {"solve_time_us",
        {{"mean", finiteOrNull(mean(solve_us))},
         {"p50", finiteOrNull(percentile(solve_sorted, 0.5))},
@@ -230,9 +225,8 @@ nlohmann::json cycleMetrics(const Config& config, const std::vector<CycleRecord>
        finiteOrNull(cycles.empty() ? kNaN : static_cast<double>(saturated) / cycles.size())}};
   if (config.ocp.control_bounds.enabled())
     m["constraints"]["torque"] = violationMetrics(torque_violation, dt);
-  // Reported only when the term is on, so that the default columns stay the same.
-  if (config.ocp.weights.ee_orientation > 0)
-    m["running_cost"]["ee_orientation"] = finiteOrNull(mean(orientation));
+  for (size_t j = 0; j < terms.size(); ++j)
+    m["running_cost"][terms[j].name()] = finiteOrNull(mean(term_values[j]));
   if (!config.disturbance.pushes.empty()) m["pushes"] = pushMetrics(config, cycles, reference, dt);
   return m;
 }

@@ -15,7 +15,7 @@ struct CycleRecord {
   double t_s = 0;
   Eigen::Vector3d target_m, ee_m;  // the current target; the plant's end-effector site
   double tracking_error_mm = 0;
-  CostTerms cost;  // on the measured state and the applied torque
+  TermValues cost;  // on the measured state and the applied torque, by the OCP's term list
   double solve_time_us = 0;
   int iterations = 0;
   Eigen::Vector3d force_n;     // the external force on the disturbance body

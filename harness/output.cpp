@@ -3,10 +3,12 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <numeric>
 #include <stdexcept>
 
 #include "harness/config.h"
@@ -79,27 +81,34 @@ void checkOutputPath(const std::string& path, const std::string& what) {
     throw InputError(what + " " + path + ": exists and is not a regular file");
 }
 
-std::string timeSeriesCsv(const std::vector<CycleRecord>& cycles,
+std::string timeSeriesCsv(const std::vector<CycleRecord>& cycles, const std::vector<Cost>& terms,
                           const std::vector<double>& torques_nm,
                           const std::vector<double>& positions_rad, int nv) {
+  std::vector<int> by_name(terms.size());
+  std::iota(by_name.begin(), by_name.end(), 0);
+  std::sort(by_name.begin(), by_name.end(),
+            [&](int a, int b) { return terms[a].name() < terms[b].name(); });
   std::string csv =
-      "t_s,target_x_m,target_y_m,target_z_m,ee_x_m,ee_y_m,ee_z_m,tracking_error_mm,"
-      "running_cost,ee_tracking_cost,state_reg_cost,torque_reg_cost,solve_time_us,iterations,"
-      "force_x_n,force_y_n,force_z_n,deadline_miss,saturated";
+      "t_s,target_x_m,target_y_m,target_z_m,ee_x_m,ee_y_m,ee_z_m,tracking_error_mm,running_cost";
+  for (int i : by_name) csv += "," + terms[i].name() + "_cost";
+  csv += ",solve_time_us,iterations,force_x_n,force_y_n,force_z_n,deadline_miss,saturated";
   for (int j = 0; j < nv; ++j) csv += ",torque_" + std::to_string(j) + "_nm";
   for (int j = 0; j < nv; ++j) csv += ",q_" + std::to_string(j) + "_rad";
   csv += "\n";
-  csv.reserve(csv.size() + (240 + 32 * nv) * cycles.size());
+  csv.reserve(csv.size() + (240 + 16 * terms.size() + 32 * nv) * cycles.size());
   char row[512];
   for (size_t i = 0; i < cycles.size(); ++i) {
     const CycleRecord& c = cycles[i];
-    std::snprintf(row, sizeof row,
-                  "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%d,%.9g,%.9g,"
-                  "%.9g,%d,%d",
-                  c.t_s, c.target_m.x(), c.target_m.y(), c.target_m.z(), c.ee_m.x(), c.ee_m.y(),
-                  c.ee_m.z(), c.tracking_error_mm, c.cost.total(), c.cost[kEeTracking],
-                  c.cost[kStateReg], c.cost[kTorqueReg], c.solve_time_us, c.iterations, c.force_n.x(),
-                  c.force_n.y(), c.force_n.z(), c.deadline_miss, c.saturated);
+    std::snprintf(row, sizeof row, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", c.t_s,
+                  c.target_m.x(), c.target_m.y(), c.target_m.z(), c.ee_m.x(), c.ee_m.y(),
+                  c.ee_m.z(), c.tracking_error_mm, c.cost.total());
+    csv += row;
+    for (int t : by_name) {
+      std::snprintf(row, sizeof row, ",%.9g", c.cost[t]);
+      csv += row;
+    }
+    std::snprintf(row, sizeof row, ",%.6g,%d,%.9g,%.9g,%.9g,%d,%d", c.solve_time_us, c.iterations,
+                  c.force_n.x(), c.force_n.y(), c.force_n.z(), c.deadline_miss, c.saturated);
     csv += row;
     for (int j = 0; j < nv; ++j) {
       std::snprintf(row, sizeof row, ",%.9g", torques_nm[i * nv + j]);

@@ -27,8 +27,10 @@ void writeFilesAtomically(const std::vector<OutputFile>& files);
 void checkOutputPath(const std::string& path, const std::string& what);
 
 // The time series of a run, one row per cycle, columns as configs/README.md
-// lists them; nv applied-torque columns, then nv joint-position columns at the end.
-std::string timeSeriesCsv(const std::vector<CycleRecord>& cycles,
+// lists them: a <name>_cost column for each of the OCP's terms (sorted by
+// name, as the metrics' keys are, so that they do not depend on the list's
+// order), nv applied-torque columns, then nv joint-position columns at the end.
+std::string timeSeriesCsv(const std::vector<CycleRecord>& cycles, const std::vector<Cost>& terms,
                           const std::vector<double>& torques_nm,
                           const std::vector<double>& positions_rad, int nv);
 

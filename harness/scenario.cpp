@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <optional>
 
+#include "problems/costs/ee_orientation.h"
+#include "problems/costs/ee_position.h"
+
 namespace mpc {
 
 namespace {
@@ -34,27 +37,27 @@ Eigen::Vector3d targetAt(const TaskConfig& task, double t) {
 }
 
 void setNodeTargets(Ocp& ocp, const TaskConfig& task, double t) {
-  const CostWeights& w = ocp.settings().weights;
+  const std::optional<Term<EePosition>> position = ocp.term<EePosition>();
+  // A task with orientations (a trajectory file with quaternions) gives the
+  // orientation term its references, on the same clock as the positions.
+  const std::optional<Term<EeOrientation>> orientation =
+      task.motion->hasOrientation() ? ocp.term<EeOrientation>() : std::nullopt;
+  if (!position && !orientation) return;
   const int N = ocp.horizon();
-  auto weight = [&](int k, bool tracking) {
-    if (k < N) return tracking ? w.ee_tracking : w.ee_reaching;
-    return tracking ? w.ee_tracking_terminal : *w.ee_reaching_terminal;
-  };
   for (int k = 0; k <= N; ++k) {
     const std::optional<double> t_k = nodeTime(ocp, task, t, k);
     const bool tracking = t_k && trackingPhase(task, *t_k);
-    ocp.setTarget(k, t_k ? targetAt(task, *t_k) : task.motion->position(0));
-    ocp.setTrackingWeight(k, weight(k, tracking));
-    // A task with orientations (a trajectory file with quaternions) gives the
-    // orientation term its references, on the same clock as the positions.
-    if (task.motion->hasOrientation())
-      ocp.setOrientationTarget(
-          k, task.motion->orientation(tracking ? *t_k - task.start_s : 0.0));
+    if (position) {
+      const Cost& term = ocp.costs()[position->index];
+      ocp.termData(*position, k).target = t_k ? targetAt(task, *t_k) : task.motion->position(0);
+      ocp.setWeight(*position, k,
+                    tracking ? term.weight(k == N)
+                             : ocp.residual(*position).reachingWeight(k == N));
+    }
+    if (orientation)
+      ocp.termData(*orientation, k)
+          .setReference(task.motion->orientation(tracking ? *t_k - task.start_s : 0.0));
   }
-}
-
-double runningTrackingWeight(const CostWeights& weights, const TaskConfig& task, double t) {
-  return trackingPhase(task, t) ? weights.ee_tracking : weights.ee_reaching;
 }
 
 Eigen::Vector3d pushForceAt(const DisturbanceConfig& disturbance, double t) {

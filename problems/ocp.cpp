@@ -3,29 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "problems/costs/ee_orientation.h"
-#include "problems/costs/ee_position.h"
 
 namespace mpc {
-
-void resolveDerivedWeights(OcpSettings& settings) {
-  if (!(settings.dt_s > 0)) throw std::invalid_argument("ocp.dt_s must be > 0");
-  CostWeights& w = settings.weights;
-  if (!w.ee_reaching_terminal) w.ee_reaching_terminal = 10 * settings.dt_s;
-  if (!w.state_reg_terminal) w.state_reg_terminal = w.state_reg * settings.dt_s;
-}
-
-Vec paperInitialConfiguration() {
-  Vec q0(7);
-  q0 << 0, 1.0471975511965976, 0, -1.1344640137963142, 0.2, 0.7853981633974483, 0;
-  return q0;
-}
-
-Vec paperStateWeights() {
-  Vec s(14);
-  s << 20, 20, 20, 10, 10, 10, 10, 2, 2, 2, 2, 2, 2, 2;
-  return s;
-}
 
 NodeData::NodeData(std::unique_ptr<DynamicsData> dynamics, std::vector<CostData> terms, int nx,
                    int nu)
@@ -33,38 +12,26 @@ NodeData::NodeData(std::unique_ptr<DynamicsData> dynamics, std::vector<CostData>
 
 namespace {
 // Takes the message as a C string: building a std::string per call would
-// allocate on every control cycle (setInitialState, setTarget).
+// allocate on every control cycle (setInitialState, setWeight).
 void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(what);
 }
 
 // The settings with every default filled in, checked against the model.
-OcpSettings resolved(OcpSettings s, int n) {
+OcpSettings resolved(OcpSettings s, const DynamicsProvider& dynamics) {
+  const int n = dynamics.nv();
   require(s.horizon >= 1, "ocp.horizon must be >= 1");
-  resolveDerivedWeights(s);
-  CostWeights& w = s.weights;
-  if (w.state_w.size() == 0) {
-    require(n == 7, "ocp.weights.state_w has no default for a model with nv != 7");
-    w.state_w = paperStateWeights();
-  }
-  if (w.torque_w.size() == 0) w.torque_w = Vec::Ones(n);
+  require(s.dt_s > 0, "ocp.dt_s must be > 0");
   if (s.x_ref.size() == 0) {
     require(n == 7, "ocp.x_ref has no default for a model with nv != 7");
     s.x_ref = Vec::Zero(14);
     s.x_ref.head(7) = paperInitialConfiguration();
   }
-  require(w.state_w.size() == 2 * n, "ocp.weights.state_w needs nx entries");
-  require(w.torque_w.size() == n, "ocp.weights.torque_w needs nu entries");
   require(s.x_ref.size() == 2 * n, "ocp.x_ref needs nx entries");
   checkControlBounds(s.control_bounds, n);
-  // The terms check the weights they take (problems/costs/cost.h); the
-  // reaching phase's are the task's to apply.
-  for (double v : {w.ee_reaching, *w.ee_reaching_terminal})
-    require(std::isfinite(v) && v >= 0, "ocp.weights: weights must be finite and >= 0");
-  if (s.ee_orientation_ref) {
-    const double norm = s.ee_orientation_ref->norm();
-    require(std::isfinite(norm) && norm > 0, "ocp.ee_orientation_ref must be a nonzero quaternion");
-    s.ee_orientation_ref->normalize();
+  if (s.costs.empty()) {
+    const Vec none;
+    s.costs = paperTerms(CostWeights{}, {dynamics, s.x_ref, s.dt_s, none, none});
   }
   return s;
 }
@@ -72,31 +39,21 @@ OcpSettings resolved(OcpSettings s, int n) {
 
 Ocp::Ocp(std::shared_ptr<const DynamicsProvider> dynamics, OcpSettings settings)
     : dynamics_(std::move(dynamics)),
-      settings_(resolved(std::move(settings), dynamics_->nv())),
+      settings_(resolved(std::move(settings), *dynamics_)),
       nv_(dynamics_->nv()),
-      costs_(settings_.weights, settings_.x_ref, nv_),
+      costs_(settings_.costs),
       constraints_(settings_.constraints, nv_),
-      scratch_(dynamics_->createData(), costs_.createData(false), 2 * nv_, nv_),
+      scratch_(dynamics_->createData()),
       lambda_(2 * nv_),
       lambda_next_(2 * nv_) {
   x0_ = settings_.x_ref;
-  if (!settings_.ee_orientation_ref) {
-    DynamicsData& d = *scratch_.dyn;
-    d.with_site_rotation = true;
-    dynamics_->kinematics(d, settings_.x_ref.head(nv_), false);
-    settings_.ee_orientation_ref = Eigen::Quaterniond(d.ee_rot);
-    d.with_site_rotation = false;
-  }
   const int N = horizon();
   nodes_.reserve(N + 1);
   for (int k = 0; k <= N; ++k) {
     NodeData& n =
         nodes_.emplace_back(dynamics_->createData(), costs_.createData(k == N), nx(), nu());
-    EeOrientation::setReference(*n.costs[kEeOrientation].residual, *settings_.ee_orientation_ref);
     updateNeeds(n);
   }
-  EeOrientation::setReference(*scratch_.costs[kEeOrientation].residual,
-                              *settings_.ee_orientation_ref);
 }
 
 void Ocp::requireNode(int node) const {
@@ -115,37 +72,20 @@ void Ocp::setInitialState(const VecRef& x0) {
   derivatives_current_ = false;
 }
 
-void Ocp::setTarget(int node, const Eigen::Vector3d& p) {
+std::optional<TermId> Ocp::term(std::string_view name) const {
+  const int i = costs_.index(name);
+  if (i < 0) return std::nullopt;
+  return TermId{i};
+}
+
+void Ocp::setWeight(TermId term, int node, double weight) {
   requireNode(node);
-  EePosition::setTarget(*nodes_[node].costs[kEeTracking].residual, p);
-  derivatives_current_ = false;
-}
-
-const Eigen::Vector3d& Ocp::target(int node) const {
-  return EePosition::target(*nodes_[node].costs[kEeTracking].residual);
-}
-
-void Ocp::setTrackingWeight(int node, double weight) { setWeight(kEeTracking, node, weight); }
-
-void Ocp::setOrientationTarget(int node, const Eigen::Quaterniond& q) {
-  requireNode(node);
-  const double norm = q.norm();
-  require(std::isfinite(norm) && norm > 0, "orientation target must be a nonzero quaternion");
-  EeOrientation::setReference(*nodes_[node].costs[kEeOrientation].residual, q.normalized());
-  derivatives_current_ = false;
-}
-
-const Eigen::Quaterniond& Ocp::orientationTarget(int node) const {
-  return EeOrientation::reference(*nodes_[node].costs[kEeOrientation].residual);
-}
-
-void Ocp::setWeight(CostTerm term, int node, double weight) {
-  requireNode(node);
+  require(term.index >= 0 && term.index < costs_.size(), "cost term out of range");
   require(std::isfinite(weight) && weight >= 0, "cost term weights must be finite and >= 0");
-  require(node < horizon() || weight == 0 || costs_[term].hasTerminal(),
+  require(node < horizon() || weight == 0 || costs_[term.index].hasTerminal(),
           "a term without a terminal part has weight 0 at the terminal node");
   NodeData& n = nodes_[node];
-  n.costs[term].weight = weight;
+  n.costs[term.index].weight = weight;
   updateNeeds(n);
   derivatives_current_ = false;
 }
@@ -269,27 +209,22 @@ double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std
   return std::sqrt(squared);
 }
 
-CostTerms Ocp::runningTerms(const VecRef& x, const VecRef& u, const Eigen::Vector3d& target,
-                            double tracking_weight) {
-  require(std::isfinite(tracking_weight) && tracking_weight >= 0,
-          "tracking weight must be finite and >= 0");
-  const NodeData& first = nodes_[0];
-  for (int i = 0; i < costs_.size(); ++i) scratch_.costs[i].weight = first.costs[i].weight;
-  scratch_.costs[kEeTracking].weight = tracking_weight;
-  EePosition::setTarget(*scratch_.costs[kEeTracking].residual, target);
-  EeOrientation::setReference(*scratch_.costs[kEeOrientation].residual, orientationTarget(0));
-  updateNeeds(scratch_);
-  dynamics_->calc(*scratch_.dyn, x, u, dt());
-  CostTerms terms;
-  costs_.value(scratch_.costs, {x, u, *scratch_.dyn}, &terms);
+// On node 0's term data with a dynamics cache of its own: the residuals'
+// scratch there is overwritten, which every pass recomputes before it reads.
+TermValues Ocp::runningTerms(const VecRef& x, const VecRef& u) {
+  NodeData& first = nodes_[0];
+  scratch_->with_site_rotation = first.dyn->with_site_rotation;
+  dynamics_->calc(*scratch_, x, u, dt());
+  TermValues terms;
+  costs_.value(first.costs, {x, u, *scratch_}, &terms);
   return terms;
 }
 
 Vec Ocp::gravity(const VecRef& q) {
   Vec x = Vec::Zero(nx());
   x.head(nv_) = q;
-  dynamics_->calc(*scratch_.dyn, x, Vec::Zero(nu()), dt());
-  return scratch_.dyn->gravity;
+  dynamics_->calc(*scratch_, x, Vec::Zero(nu()), dt());
+  return scratch_->gravity;
 }
 
 }  // namespace mpc

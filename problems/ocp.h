@@ -3,15 +3,12 @@
 //   J = sum_{k<N} dt l_k(x_k, u_k) + l_N(x_N),
 // with each node's cost a sum of terms (problems/costs/cost_sum.h), each a
 // residual r under the quadratic activation with a weight per node,
-// w_{i,k}/2 |r_i(x_k, u_k)|^2, in this order:
-//   state_reg       r = s .* (x - x_ref)                (running w_x, terminal w_xN)
-//   ee_tracking     r = p_ee(q) - p_k                   (w_k and p_k set by the task)
-//   torque_reg      r = t .* (u - g(q))                 (running nodes only)
-//   ee_orientation  r = log(R_k^T R_ee(q)), in so(3)    (off unless its weight is > 0)
-// The task sets each node's tracking weight and target (the authors switch
-// weights when the circle starts; harness/scenario.h), and may set each
-// node's orientation reference and weight; any term can be re-weighted per
-// node (setWeight), and a weight of 0 switches a term off at that node.
+// w_{i,k}/2 |r_i(x_k, u_k)|^2, in the list's order (the paper's list:
+// problems/costs/paper_terms.h). The task sets each node's target and weight
+// of the terms it drives (the authors switch weights when the circle starts;
+// harness/scenario.h) through typed handles (term<EePosition>()); any term
+// can be re-weighted per node (setWeight), and a weight of 0 switches a term
+// off at that node.
 // Solvers see it through rollout, step, calcDiff and the adjoint gradients,
 // and read each node's derivatives in node(k).
 // Inequality constraints g(x_k) <= 0 on nodes 1..N ride along as constraints()
@@ -23,13 +20,13 @@
 
 #include <memory>
 #include <optional>
+#include <string_view>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "problems/constraints/constraint_set.h"
 #include "problems/control_bounds.h"
 #include "problems/costs/cost_sum.h"
+#include "problems/costs/paper_terms.h"
 #include "problems/dynamics.h"
 
 namespace mpc {
@@ -37,31 +34,28 @@ namespace mpc {
 struct OcpSettings {
   int horizon = 5;
   double dt_s = 0.04;
-  CostWeights weights;
+  std::vector<Cost> costs;  // the term list; empty: the paper's (paperTerms of CostWeights{})
   Vec x_ref;  // empty: (paper q0, 0)
   ControlBounds control_bounds;  // empty: unbounded controls
   ConstraintSettings constraints;  // every family off by default
-  // Every node's orientation reference (world from site, normalised);
-  // unset: the site's orientation at x_ref's configuration.
-  std::optional<Eigen::Quaterniond> ee_orientation_ref;
 };
-
-// Fills the terminal weights left unset with their dt-scaled defaults; throws
-// std::invalid_argument naming the setting when dt is not positive.
-void resolveDerivedWeights(OcpSettings& settings);
-
-// The paper's q0 (rad), the configuration the arm starts in and regularises to.
-Vec paperInitialConfiguration();
-// The paper's state-regularisation weights s for the 7-dof arm (q, then v).
-Vec paperStateWeights();
 
 // One node: its dynamics cache, its terms' weights and data, and the cost's
 // derivatives (running nodes use all; the terminal node lx, lxx).
 struct NodeData : CostDerivatives {
   NodeData(std::unique_ptr<DynamicsData> dynamics, std::vector<CostData> terms, int nx, int nu);
   std::unique_ptr<DynamicsData> dyn;  // fx, fu live here
-  std::vector<CostData> costs;        // by CostTerm
+  std::vector<CostData> costs;        // in the term list's order
 };
+
+// A term of the OCP's list, by its place in it; Term<R> is one whose residual
+// is an R, checked when Ocp::term<R>() hands it out, so that termData gives
+// R's per-node data (R::Data) without a cast at the call site.
+struct TermId {
+  int index = -1;
+};
+template <class R>
+struct Term : TermId {};
 
 // What a solver adds to the states' cost gradients lx of nodes 1..N before
 // the adjoint pass propagates them (an augmented Lagrangian's penalty, whose
@@ -84,7 +78,7 @@ class Ocp {
   int nx() const { return 2 * nv_; }
   int nu() const { return nv_; }
   double dt() const { return settings_.dt_s; }
-  // Every weight resolved (resolveDerivedWeights).
+  // x_ref and the term list resolved (the paper's when the settings gave none).
   const OcpSettings& settings() const { return settings_; }
   const DynamicsProvider& dynamics() const { return *dynamics_; }
   // lower <= u_k <= upper on every running node, or empty (enabled() false).
@@ -95,27 +89,39 @@ class Ocp {
   // Throws std::invalid_argument on a wrong size or a non-finite entry.
   void setInitialState(const VecRef& x0);
   const Vec& initialState() const { return x0_; }
-  // Node 0..N: the tracking term's target and weight (0 switches it off; a
-  // running node's cost is multiplied by dt on top). Weights start at the
-  // tracking phase's (ee_tracking, ee_tracking_terminal).
-  void setTarget(int node, const Eigen::Vector3d& p);
-  void setTrackingWeight(int node, double weight);
-  const Eigen::Vector3d& target(int node) const;
-  double trackingWeight(int node) const { return weight(kEeTracking, node); }
-  // Node 0..N: the orientation term's reference R_k (world from site; any
-  // finite nonzero quaternion, normalised here) and weight (0: off at that
-  // node, and its rotation is not computed there). They start at
-  // settings().ee_orientation_ref and weights.ee_orientation. Throws
-  // std::invalid_argument on a bad node, a zero or non-finite quaternion.
-  void setOrientationTarget(int node, const Eigen::Quaterniond& q);
-  void setOrientationWeight(int node, double weight) { setWeight(kEeOrientation, node, weight); }
-  const Eigen::Quaterniond& orientationTarget(int node) const;
-  double orientationWeight(int node) const { return weight(kEeOrientation, node); }
-  // Any term's weight at node 0..N (finite, >= 0); throws
-  // std::invalid_argument on a bad node or weight, or a nonzero weight at the
-  // terminal node for a term without a terminal part (torque_reg).
-  void setWeight(CostTerm term, int node, double weight);
-  double weight(CostTerm term, int node) const { return nodes_[node].costs[term].weight; }
+
+  // The list's first term whose residual is an R (the task drives the first
+  // ee_position term), or the term of that name; nullopt when there is none.
+  template <class R>
+  std::optional<Term<R>> term() const {
+    for (int i = 0; i < costs_.size(); ++i)
+      if (dynamic_cast<const R*>(&costs_[i].residual())) return Term<R>{{i}};
+    return std::nullopt;
+  }
+  std::optional<TermId> term(std::string_view name) const;
+  template <class R>
+  const R& residual(Term<R> t) const {
+    return static_cast<const R&>(costs_[t.index].residual());
+  }
+  // Node 0..N's data of a term (its target, its reference); the writable
+  // one invalidates the derivatives. Throws std::invalid_argument on a bad node.
+  template <class R>
+  typename R::Data& termData(Term<R> t, int node) {
+    requireNode(node);
+    derivatives_current_ = false;
+    return static_cast<typename R::Data&>(*nodes_[node].costs[t.index].residual);
+  }
+  template <class R>
+  const typename R::Data& termData(Term<R> t, int node) const {
+    requireNode(node);
+    return static_cast<const typename R::Data&>(*nodes_[node].costs[t.index].residual);
+  }
+  // A term's weight at node 0..N (finite, >= 0; 0 switches it off there, and
+  // what only it reads is not computed there). They start at the list's.
+  // Throws std::invalid_argument on a bad node or weight, or a nonzero weight
+  // at the terminal node for a term without a terminal part (torque_reg).
+  void setWeight(TermId term, int node, double weight);
+  double weight(TermId term, int node) const { return nodes_[node].costs[term.index].weight; }
   const CostSum& costs() const { return costs_; }
 
   // xs[0] = x0, xs[k+1] = f(xs[k], us[k]); returns J. xs must hold N+1 states.
@@ -146,11 +152,10 @@ class Ocp {
   // throws std::logic_error when the problem changed since then.
   void costDerivatives(int k, const VecRef& x, const VecRef& u, bool hessians);
 
-  // The running cost's terms (not scaled by dt) at one state and torque, with
-  // the tracking term at the given target and weight and the other terms as
-  // node 0 has them.
-  CostTerms runningTerms(const VecRef& x, const VecRef& u, const Eigen::Vector3d& target,
-                         double tracking_weight);
+  // The running cost's terms (not scaled by dt) at one state and torque,
+  // with the weights and targets node 0 has (the closed loop scores each cycle
+  // by them after its solve).
+  TermValues runningTerms(const VecRef& x, const VecRef& u);
   // g(q), the gravity-compensation torque.
   Vec gravity(const VecRef& q);
 
@@ -172,7 +177,7 @@ class Ocp {
   ConstraintSet constraints_;
   Vec x0_;
   std::vector<NodeData> nodes_;  // N running nodes and the terminal node
-  NodeData scratch_;             // for runningTerms and gravity
+  std::unique_ptr<DynamicsData> scratch_;  // for runningTerms and gravity
   Vec lambda_, lambda_next_;     // adjoint
   bool derivatives_current_ = false;
 };

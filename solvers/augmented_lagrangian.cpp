@@ -4,7 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "solvers/params.h"
+#include "problems/params.h"
 
 namespace mpc {
 

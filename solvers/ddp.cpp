@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "solvers/budget.h"
-#include "solvers/params.h"
+#include "problems/params.h"
 
 namespace mpc {
 

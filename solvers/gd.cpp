@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "solvers/first_order.h"
-#include "solvers/params.h"
+#include "problems/params.h"
 
 namespace mpc {
 

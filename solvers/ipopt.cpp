@@ -10,7 +10,7 @@
 
 #include "solvers/budget.h"
 #include "solvers/first_order.h"
-#include "solvers/params.h"
+#include "problems/params.h"
 
 namespace mpc {
 

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "solvers/first_order.h"
-#include "solvers/params.h"
+#include "problems/params.h"
 
 namespace mpc {
 

@@ -108,12 +108,21 @@ class AuthorsOcp : public ::testing::Test {
 TEST_F(AuthorsOcp, DefaultsAreTheAuthorsModelSiteAndTerminalWeights) {
   EXPECT_NE(config.model.find("iiwa14_authors.xml"), std::string::npos);
   EXPECT_EQ(config.ee_site, "ee");
-  const CostWeights& w = ocp.settings().weights;
+  ASSERT_TRUE(config.paper_weights);
+  const CostWeights& w = *config.paper_weights;
   EXPECT_EQ(w.ee_tracking, 30);
   EXPECT_EQ(w.ee_tracking_terminal, 30);
   EXPECT_EQ(w.ee_reaching, 1);
   EXPECT_DOUBLE_EQ(*w.ee_reaching_terminal, 10 * 0.04);
   EXPECT_DOUBLE_EQ(*w.state_reg_terminal, 0.01 * 0.04);
+  // The same numbers in the OCP's terms.
+  const Term<EePosition> tracking = *ocp.term<EePosition>();
+  const Cost& term = ocp.costs()[tracking.index];
+  EXPECT_EQ(term.weight(false), 30);
+  EXPECT_EQ(term.weight(true), 30);
+  EXPECT_EQ(ocp.residual(tracking).reachingWeight(false), 1);
+  EXPECT_DOUBLE_EQ(ocp.residual(tracking).reachingWeight(true), 10 * 0.04);
+  EXPECT_DOUBLE_EQ(ocp.costs()[ocp.term("state_reg")->index].weight(true), 0.01 * 0.04);
   EXPECT_EQ(config.task.schedule, Schedule::Authors);
 }
 

@@ -34,10 +34,10 @@ TEST(Config, ScoredWindowFollowsTheStartAndTheDuration) {
 
 TEST(Config, TerminalWeightsFollowDtUnlessSet) {
   const Config c = loadConfig(kCircle, {"ocp.dt_s=0.02"});
-  EXPECT_DOUBLE_EQ(*c.ocp.weights.state_reg_terminal, 0.01 * 0.02);
-  EXPECT_DOUBLE_EQ(*c.ocp.weights.ee_reaching_terminal, 10 * 0.02);
+  EXPECT_DOUBLE_EQ(*c.paper_weights->state_reg_terminal, 0.01 * 0.02);
+  EXPECT_DOUBLE_EQ(*c.paper_weights->ee_reaching_terminal, 10 * 0.02);
   const Config set = loadConfig(kCircle, {"ocp.weights.state_reg_terminal=0.5"});
-  EXPECT_EQ(*set.ocp.weights.state_reg_terminal, 0.5);
+  EXPECT_EQ(*set.paper_weights->state_reg_terminal, 0.5);
   EXPECT_THROW(loadConfig(kCircle, {"ocp.weights.ee_reaching_terminal=-1"}), InputError);
   EXPECT_THROW(loadConfig(kCircle, {"task.schedule=node5"}), InputError);
 }
@@ -45,12 +45,13 @@ TEST(Config, TerminalWeightsFollowDtUnlessSet) {
 TEST(Config, OrientationReferenceIsAUnitQuaternionWithinItsTolerance) {
   const Config c = loadConfig(kCircle, {"ocp.ee_orientation_ref=[0, 0.6, 0.8, 0.0000001]",
                                         "ocp.weights.ee_orientation=2"});
-  ASSERT_TRUE(c.ocp.ee_orientation_ref);
-  EXPECT_NEAR(c.ocp.ee_orientation_ref->norm(), 1, 1e-15);
-  EXPECT_NEAR(c.ocp.ee_orientation_ref->x(), 0.6, 1e-7);
-  EXPECT_EQ(c.ocp.weights.ee_orientation, 2);
+  ASSERT_TRUE(c.paper_weights->ee_orientation_ref);
+  EXPECT_NEAR(c.paper_weights->ee_orientation_ref->norm(), 1, 1e-15);
+  EXPECT_NEAR(c.paper_weights->ee_orientation_ref->x(), 0.6, 1e-7);
+  EXPECT_EQ(c.paper_weights->ee_orientation, 2);
+  EXPECT_EQ(c.ocp.costs.back().type(), "ee_orientation");
   EXPECT_EQ(toJson(c)["ocp"]["ee_orientation_ref"].size(), 4u);
-  EXPECT_FALSE(loadConfig(kCircle).ocp.ee_orientation_ref);
+  EXPECT_FALSE(loadConfig(kCircle).paper_weights->ee_orientation_ref);
   EXPECT_FALSE(toJson(loadConfig(kCircle))["ocp"].contains("ee_orientation_ref"));
   for (const char* bad : {"ocp.ee_orientation_ref=[1, 0.01, 0, 0]",
                           "ocp.ee_orientation_ref=[1, 0, 0]", "ocp.weights.ee_orientation=-1"}) {

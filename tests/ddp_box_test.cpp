@@ -28,7 +28,7 @@ Ocp boundedPaperOcp(const ControlBounds& bounds) {
   OcpSettings settings = plain.settings();
   settings.control_bounds = bounds;
   Ocp ocp(makeDynamicsProvider("analytic", test::arm()), settings);
-  for (int k = 0; k <= ocp.horizon(); ++k) ocp.setTarget(k, plain.target(k));
+  for (int k = 0; k <= ocp.horizon(); ++k) test::setTarget(ocp, k, test::target(plain, k));
   return ocp;
 }
 

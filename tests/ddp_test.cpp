@@ -210,7 +210,7 @@ TEST(Ddp, FeedbackGainIsTheSensitivityOfTheSolutionWhereGaussNewtonIsExact) {
   ocp.calcDiff(std::vector<Vec>(ocp.horizon() + 1, ocp.initialState()),
                std::vector<Vec>(ocp.horizon(), Vec::Zero(ocp.nu())), false);
   const Eigen::Vector3d reachable = ocp.node(ocp.horizon()).dyn->ee_pos;
-  for (int k = 0; k <= ocp.horizon(); ++k) ocp.setTarget(k, reachable);
+  for (int k = 0; k <= ocp.horizon(); ++k) test::setTarget(ocp, k, reachable);
   const nlohmann::json params = {{"reg_min", 1e-15}, {"reg_init", 1e-15}};
   Trajectory t = test::gravityGuess(ocp);
   DdpSolver ddp;
@@ -264,7 +264,7 @@ TEST(Ddp, AbsurdProblemsNeverReturnNonFiniteTrajectories) {
     ocp.setInitialState(x0);
     if (c.target_distance > 0)
       for (int k = 0; k <= ocp.horizon(); ++k)
-        ocp.setTarget(k, Eigen::Vector3d::Constant(c.target_distance));
+        test::setTarget(ocp, k, Eigen::Vector3d::Constant(c.target_distance));
     Trajectory t = c.torque > 0 ? Trajectory::constant(ocp, Vec::Constant(ocp.nu(), c.torque))
                                 : test::gravityGuess(ocp);
     DdpSolver ddp;
@@ -299,7 +299,7 @@ TEST(Ddp, WarmStartWhoseRolloutIsNotFiniteIsDivergedWithControlsUnchanged) {
 TEST(Ddp, RegularisationCarriesOverUntilReset) {
   Ocp unreachable = test::paperOcp();
   for (int k = 0; k <= unreachable.horizon(); ++k)
-    unreachable.setTarget(k, Eigen::Vector3d(1e100, 0, 0));
+    test::setTarget(unreachable, k, Eigen::Vector3d(1e100, 0, 0));
   Ocp ocp = test::paperOcp();
   DdpSolver ddp;
   Trajectory t = test::gravityGuess(unreachable);

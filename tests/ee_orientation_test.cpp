@@ -108,7 +108,8 @@ TEST_P(OrientationResidual, JacobianAndProductsMatchFiniteDifferences) {
   const int nv = arm->nv();
   auto dyn = provider->createData(), moved = provider->createData();
   dyn->with_site_rotation = moved->with_site_rotation = true;
-  const EeOrientation residual(nv);
+  const Vec x_ref = Vec::Zero(2 * nv), none;
+  const EeOrientation residual({*provider, x_ref, 0.04, none, none}, std::nullopt);
   auto data = residual.createData(), moved_data = residual.createData();
   std::mt19937 rng(24);
   std::uniform_real_distribution<double> angle(0.1, 2.5), unit(-1, 1);
@@ -117,8 +118,8 @@ TEST_P(OrientationResidual, JacobianAndProductsMatchFiniteDifferences) {
     const Vec x = test::randomState(rng, *arm), u = Vec::Zero(nv);
     provider->kinematics(*dyn, x.head(nv), true);
     const Quaterniond reference(dyn->ee_rot * expSo3(angle(rng) * randomAxis(rng)));
-    EeOrientation::setReference(*data, reference);
-    EeOrientation::setReference(*moved_data, reference);
+    static_cast<EeOrientation::Data&>(*data).setReference(reference);
+    static_cast<EeOrientation::Data&>(*moved_data).setReference(reference);
     const VecRef xr = x, ur = u;
     const NodePoint p{xr, ur, *dyn};
     residual.calc(*data, p);

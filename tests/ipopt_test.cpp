@@ -20,7 +20,7 @@ mpc::Ocp circleOcp(std::shared_ptr<const mpc::ArmModel> model = mpc::test::arm()
   settings.horizon = horizon;
   settings.dt_s = dt_s;
   mpc::Ocp ocp(mpc::makeDynamicsProvider("analytic", std::move(model)), settings);
-  for (int k = 0; k <= horizon; ++k) ocp.setTarget(k, mpc::test::circleTarget(2.5 + k * dt_s));
+  for (int k = 0; k <= horizon; ++k) mpc::test::setTarget(ocp, k, mpc::test::circleTarget(2.5 + k * dt_s));
   return ocp;
 }
 
@@ -114,7 +114,7 @@ mpc::Ocp boundedOcp(double limit) {
   settings.control_bounds = {mpc::Vec::Constant(ocp.nu(), -limit),
                              mpc::Vec::Constant(ocp.nu(), limit)};
   mpc::Ocp bounded(mpc::makeDynamicsProvider("analytic", mpc::test::arm()), settings);
-  for (int k = 0; k <= ocp.horizon(); ++k) bounded.setTarget(k, ocp.target(k));
+  for (int k = 0; k <= ocp.horizon(); ++k) mpc::test::setTarget(bounded, k, mpc::test::target(ocp, k));
   return bounded;
 }
 
@@ -239,7 +239,7 @@ TEST(Ipopt, AnExceptionFromTheOcpReachesTheCallerInsteadOfAFailedSolve) {
     mpc::Ocp ocp(std::make_shared<FailingDynamics>(mpc::test::arm(), good_calcs, good_diffs),
                  mpc::OcpSettings{});
     for (int k = 0; k <= ocp.horizon(); ++k)
-      ocp.setTarget(k, mpc::test::circleTarget(2.5 + k * 0.04));
+      mpc::test::setTarget(ocp, k, mpc::test::circleTarget(2.5 + k * 0.04));
     auto trajectory = gravityGuess(ocp);
     EXPECT_THROW(solver->solve(ocp, trajectory, budget(50, 1e-8)), mpc::MujocoError)
         << good_calcs << " calcs, " << good_diffs << " calcDiffs";

@@ -48,8 +48,8 @@ TEST(ModelDefaults, TheIiwasAreThePapersExactly) {
     const Config c = parseConfig(model(name), kConfigs);
     EXPECT_EQ(c.initial_q, paperInitialConfiguration()) << name;
     EXPECT_EQ(c.ocp.x_ref.head(7), paperInitialConfiguration()) << name;
-    EXPECT_EQ(c.ocp.weights.state_w, paperStateWeights()) << name;
-    EXPECT_EQ(c.ocp.weights.torque_w, Vec::Ones(7)) << name;
+    EXPECT_EQ(c.paper_weights->state_w, paperStateWeights()) << name;
+    EXPECT_EQ(c.paper_weights->torque_w, Vec::Ones(7)) << name;
     EXPECT_EQ(c.disturbance.body, "link7") << name;
     EXPECT_EQ(c.task.type, "circle") << name;
     for (double s = 0; s < 4; s += 0.1) {
@@ -75,8 +75,8 @@ TEST(ModelDefaults, StateWeightsFollowTheChainRule) {
       rule[i] = iiwa[static_cast<int>(std::lround(6.0 * i / (n - 1)))];
       rule[n + i] = 2;
     }
-    EXPECT_EQ(c.ocp.weights.state_w, rule) << name;
-    EXPECT_EQ(c.ocp.weights.torque_w, Vec::Ones(n)) << name;
+    EXPECT_EQ(c.paper_weights->state_w, rule) << name;
+    EXPECT_EQ(c.paper_weights->torque_w, Vec::Ones(n)) << name;
   }
 }
 
@@ -113,11 +113,11 @@ TEST(ModelDefaults, AModelWithoutDefaultsNeedsItsInitialConfiguration) {
   fs::copy_file(kModels + "ur5e.xml", dir / "arm.xml", fs::copy_options::overwrite_existing);
   const nlohmann::json doc = {{"model", (dir / "arm.xml").string()}};
   const std::string none = ": required: no default for the model " + (dir / "arm.xml").string();
-  EXPECT_NE(error(doc).find("ocp.weights.state_w" + none), std::string::npos) << error(doc);
+  EXPECT_NE(error(doc).find("initial_q" + none), std::string::npos) << error(doc);
   nlohmann::json given = doc;
-  given["ocp"]["weights"]["state_w"] = std::vector<double>(12, 1.0);
-  EXPECT_NE(error(given).find("initial_q" + none), std::string::npos) << error(given);
   given["initial_q"] = {0, -1.5, 1.5, -1.5, -1.5, 0};
+  EXPECT_NE(error(given).find("ocp.weights.state_w" + none), std::string::npos) << error(given);
+  given["ocp"]["weights"]["state_w"] = std::vector<double>(12, 1.0);
   EXPECT_NE(error(given).find("task.center_m: required"), std::string::npos) << error(given);
   given["task"]["center_m"] = {0.5, 0.1, 0.4};
   const Config c = parseConfig(given, "");

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "problems/costs/ee_orientation.h"
 #include "support.h"
 
 namespace mpc {
@@ -161,18 +162,17 @@ TEST(Ocp, EachCostTermsAdjointGradientMatchesFiniteDifferencesOnItsOwn) {
   for (const char* provider : {"analytic", "mujoco-fd"}) {
     const std::vector<Vec> us = Rolled(provider).t.us;
     for (Term term : {Tracking, State, Torque}) {
-      OcpSettings settings;
-      settings.horizon = 10;
-      settings.dt_s = 0.02;
-      CostWeights& w = settings.weights;
+      CostWeights w;
       if (term != Tracking) w.ee_tracking = w.ee_tracking_terminal = 0;
       if (term != State) {
         w.state_reg = 0;
         w.state_reg_terminal = 0.0;
       }
       if (term != Torque) w.torque_reg = 0;
-      Ocp ocp(makeDynamicsProvider(provider, test::arm()), settings);
-      for (int k = 0; k <= ocp.horizon(); ++k) ocp.setTarget(k, test::circleTarget(2.0 + k * 0.02));
+      std::shared_ptr<const DynamicsProvider> dynamics = makeDynamicsProvider(provider, test::arm());
+      Ocp ocp(dynamics, test::paperSettings(*dynamics, w, 10, 0.02));
+      for (int k = 0; k <= ocp.horizon(); ++k)
+        test::setTarget(ocp, k, test::circleTarget(2.0 + k * 0.02));
       expectAdjointGradientsMatchFiniteDifferences(ocp, us, provider,
                                                    std::string(provider) + ", " + names[term]);
     }
@@ -188,21 +188,20 @@ TEST(Ocp, AdjointGradientsWithTheOrientationTermMatchFiniteDifferences) {
       for (bool alone : {false, true}) {
         const auto arm =
             ArmModel::load(std::string(MPC_SOURCE_DIR) + "/problems/models/" + model + ".xml");
-        OcpSettings settings;
-        settings.horizon = 10;
-        settings.dt_s = 0.02;
-        CostWeights& w = settings.weights;
+        CostWeights w;
         w.ee_orientation = 2;
         if (alone) {
           w.ee_tracking = w.ee_tracking_terminal = w.state_reg = w.torque_reg = 0;
           w.state_reg_terminal = 0.0;
         }
-        Ocp ocp(makeDynamicsProvider(provider, arm), settings);
-        const Eigen::Quaterniond start = ocp.orientationTarget(0);
+        std::shared_ptr<const DynamicsProvider> dynamics = makeDynamicsProvider(provider, arm);
+        Ocp ocp(dynamics, test::paperSettings(*dynamics, w, 10, 0.02));
+        const Term<EeOrientation> orientation = *ocp.term<EeOrientation>();
+        const Eigen::Quaterniond start = ocp.termData(orientation, 0).reference();
         for (int k = 0; k <= ocp.horizon(); ++k) {
-          ocp.setTarget(k, test::circleTarget(2.0 + k * 0.02));
+          test::setTarget(ocp, k, test::circleTarget(2.0 + k * 0.02));
           const Eigen::AngleAxisd turn(0.2 + 0.1 * k, Eigen::Vector3d(1, -2, 0.5).normalized());
-          ocp.setOrientationTarget(k, start * Eigen::Quaterniond(turn));
+          ocp.termData(orientation, k).setReference(start * Eigen::Quaterniond(turn));
         }
         Trajectory t = test::gravityGuess(ocp);
         std::mt19937 rng(9);
@@ -278,67 +277,92 @@ TEST(Ocp, ZeroTrackingWeightLeavesOnlyRegularisation) {
   Ocp ocp = test::paperOcp();
   const Vec x0 = ocp.initialState();
   const Vec g = ocp.gravity(x0.head(ocp.nu()));
-  const CostTerms on = ocp.runningTerms(x0, g, test::circleTarget(2.5), 30);
-  const CostTerms half = ocp.runningTerms(x0, g, test::circleTarget(2.5), 15);
-  const CostTerms off = ocp.runningTerms(x0, g, test::circleTarget(2.5), 0);
-  EXPECT_GT(on[kEeTracking], 0);
-  EXPECT_DOUBLE_EQ(half[kEeTracking], on[kEeTracking] / 2);
-  EXPECT_EQ(off[kEeTracking], 0);
-  EXPECT_NEAR(off[kStateReg], 0, 1e-15);   // x0 = x_ref
-  EXPECT_NEAR(off[kTorqueReg], 0, 1e-15);  // u = g(q0)
+  const int tracking = ocp.term("ee_tracking")->index;
+  const int state = ocp.term("state_reg")->index, torque = ocp.term("torque_reg")->index;
+  test::setTarget(ocp, 0, test::circleTarget(2.5));
+  const TermValues on = ocp.runningTerms(x0, g);
+  ocp.setWeight(TermId{tracking}, 0, ocp.weight(TermId{tracking}, 0) / 2);
+  const TermValues half = ocp.runningTerms(x0, g);
+  ocp.setWeight(TermId{tracking}, 0, 0);
+  const TermValues off = ocp.runningTerms(x0, g);
+  EXPECT_GT(on[tracking], 0);
+  EXPECT_DOUBLE_EQ(half[tracking], on[tracking] / 2);
+  EXPECT_EQ(off[tracking], 0);
+  EXPECT_NEAR(off[state], 0, 1e-15);   // x0 = x_ref
+  EXPECT_NEAR(off[torque], 0, 1e-15);  // u = g(q0)
+  EXPECT_EQ(off.total(), off[state] + off[torque]);
+}
+
+// The paper's weights list the orientation term only when its weight is > 0.
+std::shared_ptr<const DynamicsProvider> analytic() {
+  return makeDynamicsProvider("analytic", test::arm());
+}
+Ocp withOrientation(double weight) {
+  const auto dynamics = analytic();
+  CostWeights w;
+  w.ee_orientation = weight;
+  return Ocp(dynamics, test::paperSettings(*dynamics, w));
 }
 
 TEST(Ocp, TheOrientationTermIsOffByDefaultAndItsRotationComputedOnlyWhereItIsOn) {
-  Ocp ocp = test::paperOcp();
+  Ocp plain = test::paperOcp();
+  EXPECT_FALSE(plain.term<EeOrientation>());
+  for (int k = 0; k <= plain.horizon(); ++k)
+    EXPECT_FALSE(plain.node(k).dyn->with_site_rotation) << "node " << k;
+  Ocp ocp = withOrientation(1.5);
+  const Term<EeOrientation> orientation = *ocp.term<EeOrientation>();
   for (int k = 0; k <= ocp.horizon(); ++k) {
-    EXPECT_EQ(ocp.orientationWeight(k), 0);
-    EXPECT_FALSE(ocp.node(k).dyn->with_site_rotation) << "node " << k;
+    EXPECT_EQ(ocp.weight(orientation, k), 1.5);
+    if (k != 2) ocp.setWeight(orientation, k, 0);
   }
-  ocp.setOrientationWeight(2, 1.5);
   for (int k = 0; k <= ocp.horizon(); ++k)
     EXPECT_EQ(ocp.node(k).dyn->with_site_rotation, k == 2) << "node " << k;
-  ocp.setOrientationWeight(2, 0);
+  ocp.setWeight(orientation, 2, 0);
   EXPECT_FALSE(ocp.node(2).dyn->with_site_rotation);
 }
 
 // The default reference is the site's orientation at x_ref, so the term is
 // zero there; a rotation of a about the site's own z axis costs w/2 a^2.
 TEST(Ocp, OrientationReferenceDefaultsToTheSitesAtXRef) {
-  Ocp ocp = test::paperOcp();
+  Ocp ocp = withOrientation(3);
+  const Term<EeOrientation> orientation = *ocp.term<EeOrientation>();
   const Vec x_ref = ocp.settings().x_ref;
   const Vec g = ocp.gravity(x_ref.head(ocp.nu()));
-  ocp.setOrientationWeight(0, 3);
-  EXPECT_NEAR(ocp.runningTerms(x_ref, g, test::circleTarget(2.5), 30)[kEeOrientation], 0, 1e-28);
+  EXPECT_NEAR(ocp.runningTerms(x_ref, g)[orientation.index], 0, 1e-28);
   const Eigen::AngleAxisd about_z(0.4, Eigen::Vector3d::UnitZ());
-  const Eigen::Quaterniond turned = ocp.orientationTarget(0) * Eigen::Quaterniond(about_z);
-  ocp.setOrientationTarget(0, Eigen::Quaterniond(2 * turned.coeffs()));  // normalised
-  EXPECT_NEAR(ocp.orientationTarget(0).norm(), 1, 1e-15);
-  EXPECT_NEAR(ocp.runningTerms(x_ref, g, test::circleTarget(2.5), 30)[kEeOrientation],
-              0.5 * 3 * 0.4 * 0.4, 1e-12);
-  EXPECT_THROW(ocp.setOrientationTarget(0, Eigen::Quaterniond(0, 0, 0, 0)), std::invalid_argument);
-  EXPECT_THROW(ocp.setOrientationTarget(ocp.horizon() + 1, turned), std::invalid_argument);
+  const Eigen::Quaterniond turned =
+      ocp.termData(orientation, 0).reference() * Eigen::Quaterniond(about_z);
+  ocp.termData(orientation, 0).setReference(Eigen::Quaterniond(2 * turned.coeffs()));  // normalised
+  EXPECT_NEAR(ocp.termData(orientation, 0).reference().norm(), 1, 1e-15);
+  EXPECT_NEAR(ocp.runningTerms(x_ref, g)[orientation.index], 0.5 * 3 * 0.4 * 0.4, 1e-12);
+  EXPECT_THROW(ocp.termData(orientation, 0).setReference(Eigen::Quaterniond(0, 0, 0, 0)),
+               std::invalid_argument);
+  EXPECT_THROW(ocp.termData(orientation, ocp.horizon() + 1), std::invalid_argument);
 }
 
 TEST(Ocp, TermsAreReweightedPerNodeAndTheTorqueTermHasNoTerminalPart) {
   Ocp ocp = test::paperOcp();
-  EXPECT_EQ(ocp.costs().size(), kCostTermCount);
-  for (int i = 0; i < kCostTermCount; ++i)
-    EXPECT_EQ(ocp.costs().index(kCostTermNames[i]), i) << kCostTermNames[i];
-  EXPECT_EQ(ocp.costs().index("ee_trackin"), -1);
+  const std::vector<std::string> paper = {"state_reg", "ee_tracking", "torque_reg"};
+  ASSERT_EQ(ocp.costs().size(), static_cast<int>(paper.size()));
+  for (size_t i = 0; i < paper.size(); ++i) EXPECT_EQ(ocp.costs().index(paper[i]), int(i));
+  EXPECT_FALSE(ocp.term("ee_trackin"));
+  const TermId state = *ocp.term("state_reg"), torque = *ocp.term("torque_reg");
+  const int tracking = ocp.term("ee_tracking")->index;
   const Vec x = ocp.initialState();
   Vec u = ocp.gravity(x.head(ocp.nu()));
   u[0] += 1;
-  const CostTerms before = ocp.runningTerms(x, u, test::circleTarget(2.5), 30);
-  ocp.setWeight(kTorqueReg, 0, 2 * ocp.weight(kTorqueReg, 0));
-  ocp.setWeight(kStateReg, 0, 0);
-  const CostTerms after = ocp.runningTerms(x, u, test::circleTarget(2.5), 30);
-  EXPECT_DOUBLE_EQ(after[kTorqueReg], 2 * before[kTorqueReg]);
-  EXPECT_EQ(after[kStateReg], 0);
-  EXPECT_EQ(after[kEeTracking], before[kEeTracking]);
-  EXPECT_EQ(ocp.weight(kTorqueReg, ocp.horizon()), 0);
-  EXPECT_THROW(ocp.setWeight(kTorqueReg, ocp.horizon(), 1), std::invalid_argument);
-  EXPECT_THROW(ocp.setWeight(kStateReg, 1, -1), std::invalid_argument);
-  EXPECT_NO_THROW(ocp.setWeight(kStateReg, ocp.horizon(), 1));
+  const TermValues before = ocp.runningTerms(x, u);
+  ocp.setWeight(torque, 0, 2 * ocp.weight(torque, 0));
+  ocp.setWeight(state, 0, 0);
+  const TermValues after = ocp.runningTerms(x, u);
+  EXPECT_DOUBLE_EQ(after[torque.index], 2 * before[torque.index]);
+  EXPECT_EQ(after[state.index], 0);
+  EXPECT_EQ(after[tracking], before[tracking]);
+  EXPECT_EQ(ocp.weight(torque, ocp.horizon()), 0);
+  EXPECT_THROW(ocp.setWeight(torque, ocp.horizon(), 1), std::invalid_argument);
+  EXPECT_THROW(ocp.setWeight(state, 1, -1), std::invalid_argument);
+  EXPECT_THROW(ocp.setWeight(TermId{7}, 1, 1), std::invalid_argument);
+  EXPECT_NO_THROW(ocp.setWeight(state, ocp.horizon(), 1));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include "harness/config.h"
 #include "harness/scenario.h"
 #include "harness/tasks/circle.h"
+#include "problems/costs/ee_orientation.h"
 #include "support.h"
 
 namespace mpc {
@@ -33,13 +34,17 @@ TEST(Scenario, TargetIsTheStartPointBeforeTheStartThenOnTheCircle) {
 
 // The OCP with weights that tell every phase and node kind apart.
 Ocp distinctWeightsOcp() {
-  OcpSettings settings;
-  settings.weights.ee_tracking = 30;
-  settings.weights.ee_tracking_terminal = 31;
-  settings.weights.ee_reaching = 1;
-  settings.weights.ee_reaching_terminal = 0.4;
-  return Ocp(makeDynamicsProvider("analytic", test::arm()), settings);
+  CostWeights w;
+  w.ee_tracking = 30;
+  w.ee_tracking_terminal = 31;
+  w.ee_reaching = 1;
+  w.ee_reaching_terminal = 0.4;
+  std::shared_ptr<const DynamicsProvider> dynamics = makeDynamicsProvider("analytic", test::arm());
+  return Ocp(dynamics, test::paperSettings(*dynamics, w));
 }
+
+const Eigen::Vector3d& target(const Ocp& ocp, int k) { return test::target(ocp, k); }
+double trackingWeight(const Ocp& ocp, int k) { return ocp.weight(*ocp.term<EePosition>(), k); }
 
 TEST(Scenario, LastCycleBeforeTheStartReachesTheStartPointWithReachingWeights) {
   Ocp ocp = distinctWeightsOcp();
@@ -47,11 +52,11 @@ TEST(Scenario, LastCycleBeforeTheStartReachesTheStartPointWithReachingWeights) {
   // Nodes 1..5 of this cycle lie after the start: the phase is the cycle's.
   setNodeTargets(ocp, task, 1.999);
   for (int k = 0; k < 5; ++k) {
-    EXPECT_EQ(ocp.target(k), kStart) << "node " << k;
-    EXPECT_EQ(ocp.trackingWeight(k), 1.0) << "node " << k;
+    EXPECT_EQ(target(ocp, k), kStart) << "node " << k;
+    EXPECT_EQ(trackingWeight(ocp, k), 1.0) << "node " << k;
   }
-  EXPECT_EQ(ocp.target(5), kStart);
-  EXPECT_EQ(ocp.trackingWeight(5), 0.4);
+  EXPECT_EQ(target(ocp, 5), kStart);
+  EXPECT_EQ(trackingWeight(ocp, 5), 0.4);
 }
 
 TEST(Scenario, FirstCycleAfterTheStartTracksTheCircleNodeByNode) {
@@ -60,13 +65,13 @@ TEST(Scenario, FirstCycleAfterTheStartTracksTheCircleNodeByNode) {
   const double t = 2000 * 0.001;  // the closed loop's cycle 2000
   setNodeTargets(ocp, task, t);
   for (int k = 0; k < 5; ++k) {
-    EXPECT_LT((ocp.target(k) - circle(2.0 + k * 0.04)).norm(), 1e-12) << "node " << k;
-    EXPECT_EQ(ocp.trackingWeight(k), 30.0) << "node " << k;
+    EXPECT_LT((target(ocp, k) - circle(2.0 + k * 0.04)).norm(), 1e-12) << "node " << k;
+    EXPECT_EQ(trackingWeight(ocp, k), 30.0) << "node " << k;
   }
   // The terminal node shares running node N-1's target, with its own weight.
-  EXPECT_LT((ocp.target(5) - circle(2.0 + 4 * 0.04)).norm(), 1e-12);
-  EXPECT_GT((ocp.target(5) - circle(2.0 + 5 * 0.04)).norm(), 1e-3);
-  EXPECT_EQ(ocp.trackingWeight(5), 31.0);
+  EXPECT_LT((target(ocp, 5) - circle(2.0 + 4 * 0.04)).norm(), 1e-12);
+  EXPECT_GT((target(ocp, 5) - circle(2.0 + 5 * 0.04)).norm(), 1e-3);
+  EXPECT_EQ(trackingWeight(ocp, 5), 31.0);
 }
 
 TEST(Scenario, PerNodeScheduleGivesEachNodeThePhaseOfItsOwnTime) {
@@ -76,13 +81,13 @@ TEST(Scenario, PerNodeScheduleGivesEachNodeThePhaseOfItsOwnTime) {
   // Nodes 0..2 lie before the start (1.9, 1.94, 1.98 s), nodes 3..5 after it.
   setNodeTargets(ocp, task, 1.9);
   for (int k = 0; k < 3; ++k) {
-    EXPECT_EQ(ocp.target(k), kStart) << "node " << k;
-    EXPECT_EQ(ocp.trackingWeight(k), 1.0) << "node " << k;
+    EXPECT_EQ(target(ocp, k), kStart) << "node " << k;
+    EXPECT_EQ(trackingWeight(ocp, k), 1.0) << "node " << k;
   }
   for (int k = 3; k <= 5; ++k)
-    EXPECT_LT((ocp.target(k) - circle(1.9 + k * 0.04)).norm(), 1e-12) << "node " << k;
-  EXPECT_EQ(ocp.trackingWeight(4), 30.0);
-  EXPECT_EQ(ocp.trackingWeight(5), 31.0);  // the terminal node at t + N dt, its own weight
+    EXPECT_LT((target(ocp, k) - circle(1.9 + k * 0.04)).norm(), 1e-12) << "node " << k;
+  EXPECT_EQ(trackingWeight(ocp, 4), 30.0);
+  EXPECT_EQ(trackingWeight(ocp, 5), 31.0);  // the terminal node at t + N dt, its own weight
 }
 
 // A trajectory file with quaternions gives every node its orientation
@@ -95,8 +100,10 @@ TEST(Scenario, TrajectoryOrientationsBecomeTheNodesOrientationReferences) {
   ASSERT_TRUE(c.task.motion->hasOrientation());
   Ocp ocp(c.dynamics, c.ocp);
   const int N = ocp.horizon();
+  const Term<EeOrientation> orientation = *ocp.term<EeOrientation>();
+  auto reference = [&](int k) { return ocp.termData(orientation, k).reference(); };
   auto expectReference = [&](int k, const Eigen::Quaterniond& q) {
-    EXPECT_LT(ocp.orientationTarget(k).angularDistance(q), 1e-12) << "node " << k;
+    EXPECT_LT(reference(k).angularDistance(q), 1e-12) << "node " << k;
   };
   setNodeTargets(ocp, c.task, 1.5);
   for (int k = 0; k <= N; ++k) expectReference(k, c.task.motion->orientation(0));
@@ -105,16 +112,24 @@ TEST(Scenario, TrajectoryOrientationsBecomeTheNodesOrientationReferences) {
   for (int k = 0; k <= N; ++k)
     expectReference(k, c.task.motion->orientation(t + std::min(k, N - 1) * ocp.dt() -
                                                   c.task.start_s));
-  EXPECT_GT(ocp.orientationTarget(0).angularDistance(ocp.orientationTarget(N - 1)), 1e-3);
+  EXPECT_GT(reference(0).angularDistance(reference(N - 1)), 1e-3);
 }
 
-TEST(Scenario, RunningTrackingWeightFollowsTheCyclesPhase) {
-  CostWeights w;
-  w.ee_tracking = 30;
-  w.ee_reaching = 1;
+// The closed loop scores a cycle by node 0's terms after setNodeTargets: the
+// tracking term at the cycle's target (the start point on both sides of the
+// start) with the weight of the cycle's phase.
+TEST(Scenario, TheRecordedRunningCostFollowsTheCyclesPhase) {
+  Ocp ocp = distinctWeightsOcp();
   const TaskConfig task = paperTask();
-  EXPECT_EQ(runningTrackingWeight(w, task, 1.999), 1.0);
-  EXPECT_EQ(runningTrackingWeight(w, task, 2.0), 30.0);
+  const Vec x = ocp.initialState();
+  const Vec u = ocp.gravity(x.head(ocp.nu()));
+  const int tracking = ocp.term<EePosition>()->index;
+  setNodeTargets(ocp, task, 1.999);
+  const double reaching = ocp.runningTerms(x, u)[tracking];
+  setNodeTargets(ocp, task, 2.0);
+  const double following = ocp.runningTerms(x, u)[tracking];
+  EXPECT_GT(reaching, 0);
+  EXPECT_DOUBLE_EQ(following, 30 * reaching);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include "problems/costs/ee_position.h"
 #include "problems/ocp.h"
 #include "solvers/solver.h"
 
@@ -28,13 +29,34 @@ inline Eigen::Vector3d circleTarget(double t) {
   return Eigen::Vector3d(0.6, 0.15 * std::sin(2 * s), 0.155 + 0.15 * (1 - std::cos(2 * s)));
 }
 
+// The tracking term's target at node k.
+inline void setTarget(Ocp& ocp, int k, const Eigen::Vector3d& p) {
+  ocp.termData(*ocp.term<EePosition>(), k).target = p;
+}
+inline const Eigen::Vector3d& target(const Ocp& ocp, int k) {
+  return ocp.termData(*ocp.term<EePosition>(), k).target;
+}
+
+// The paper's OCP with these weights on a 7-dof arm, x_ref = (q0, 0).
+inline OcpSettings paperSettings(const DynamicsProvider& dynamics, const CostWeights& weights,
+                                 int horizon = 5, double dt_s = 0.04) {
+  OcpSettings settings;
+  settings.horizon = horizon;
+  settings.dt_s = dt_s;
+  settings.x_ref = Vec::Zero(14);
+  settings.x_ref.head(7) = paperInitialConfiguration();
+  const Vec none;
+  settings.costs = paperTerms(weights, {dynamics, settings.x_ref, dt_s, none, none});
+  return settings;
+}
+
 inline Ocp paperOcp(const std::string& provider = "analytic", int horizon = 5,
                     double dt_s = 0.04) {
   OcpSettings settings;
   settings.horizon = horizon;
   settings.dt_s = dt_s;
   Ocp ocp(makeDynamicsProvider(provider, arm()), settings);
-  for (int k = 0; k <= horizon; ++k) ocp.setTarget(k, circleTarget(2.0 + k * dt_s));
+  for (int k = 0; k <= horizon; ++k) setTarget(ocp, k, circleTarget(2.0 + k * dt_s));
   return ocp;
 }
 

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "harness/tasks/task.h"
-#include "solvers/params.h"
+#include "problems/params.h"
 
 namespace mpc {
 

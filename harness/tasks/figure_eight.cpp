@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "harness/config_keys.h"
+#include "problems/keys.h"
 
 namespace mpc {
 

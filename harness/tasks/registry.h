@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "harness/tasks/task.h"
-#include "solvers/params.h"
+#include "problems/params.h"
 
 namespace mpc {
 

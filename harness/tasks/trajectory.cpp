@@ -7,7 +7,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "harness/config_keys.h"
+#include "problems/keys.h"
 
 namespace mpc {
 

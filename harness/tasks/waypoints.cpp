@@ -4,7 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "harness/config_keys.h"
+#include "problems/keys.h"
 
 namespace mpc {
 

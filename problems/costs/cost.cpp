@@ -13,17 +13,19 @@ CostDerivatives::CostDerivatives(int nx, int nu)
       luu(Mat::Zero(nu, nu)),
       lux(Mat::Zero(nu, nx)) {}
 
-Cost::Cost(std::string name, std::unique_ptr<const Residual> residual, double running_weight,
-           double terminal_weight)
-    : name_(std::move(name)),
+Cost::Cost(std::string type, std::string name, std::shared_ptr<const Residual> residual,
+           double running_weight, double terminal_weight)
+    : type_(std::move(type)),
+      name_(std::move(name)),
       residual_(std::move(residual)),
       running_weight_(running_weight),
       terminal_weight_(terminal_weight) {
   for (double w : {running_weight, terminal_weight})
     if (!(std::isfinite(w) && w >= 0))
-      throw std::invalid_argument("ocp.weights." + name_ + ": weights must be finite and >= 0");
+      throw std::invalid_argument("ocp.costs." + name_ + ": weights must be finite and >= 0");
   if (!hasTerminal() && terminal_weight != 0)
-    throw std::invalid_argument("ocp.weights." + name_ + ": the term has no terminal part");
+    throw std::invalid_argument("ocp.costs." + name_ +
+                                ".terminal_weight: the term has no terminal part (it needs u)");
 }
 
 CostData Cost::createData(bool terminal) const {

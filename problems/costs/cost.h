@@ -20,15 +20,22 @@ struct CostData {
   std::unique_ptr<ResidualData> residual;
 };
 
+// One entry of the OCP's term list (ocp.costs): immutable, and cheap to copy
+// (OCPs built from the same settings share the residual).
 class Cost {
  public:
-  // Throws std::invalid_argument on a negative or non-finite weight, or a
-  // nonzero terminal weight for a residual that needs u.
-  Cost(std::string name, std::unique_ptr<const Residual> residual, double running_weight,
-       double terminal_weight);
+  // type: the registry's name of the residual (problems/costs/terms.h); name:
+  // the term's own, unique in its list (the metrics' and the CSV's). Throws
+  // std::invalid_argument naming ocp.costs.<name> on a negative or non-finite
+  // weight, or a nonzero terminal weight for a residual that needs u.
+  Cost(std::string type, std::string name, std::shared_ptr<const Residual> residual,
+       double running_weight, double terminal_weight);
 
+  const std::string& type() const { return type_; }
   const std::string& name() const { return name_; }
   const Residual& residual() const { return *residual_; }
+  // The weight every node starts with (a task may change it per node).
+  double weight(bool terminal) const { return terminal ? terminal_weight_ : running_weight_; }
   // A term that needs u has no terminal part: its terminal weight is 0.
   bool hasTerminal() const { return !(residual_->needs() & kNeedsControl); }
   CostData createData(bool terminal) const;
@@ -40,8 +47,8 @@ class Cost {
   void addGaussNewton(CostData& d, const NodePoint& p, double scale, CostDerivatives& out) const;
 
  private:
-  std::string name_;
-  std::unique_ptr<const Residual> residual_;
+  std::string type_, name_;
+  std::shared_ptr<const Residual> residual_;
   double running_weight_, terminal_weight_;
 };
 

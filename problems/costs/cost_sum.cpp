@@ -1,31 +1,16 @@
 #include "problems/costs/cost_sum.h"
 
-#include "problems/costs/ee_orientation.h"
-#include "problems/costs/ee_position.h"
-#include "problems/costs/state_regularisation.h"
-#include "problems/costs/torque_regularisation.h"
+#include "problems/costs/terms.h"
 
 namespace mpc {
 
-double CostTerms::total() const {
+double TermValues::total() const {
   double sum = 0;
-  for (double v : value) sum += v;
+  for (int i = 0; i < size; ++i) sum += value[i];
   return sum;
 }
 
-CostSum::CostSum(const CostWeights& w, const Vec& x_ref, int nv) {
-  costs_.reserve(kCostTermCount);
-  // In CostTerm's order. The tracking term starts in the tracking phase.
-  costs_.emplace_back(kCostTermNames[kStateReg],
-                      std::make_unique<StateRegularisation>(w.state_w, x_ref), w.state_reg,
-                      *w.state_reg_terminal);
-  costs_.emplace_back(kCostTermNames[kEeTracking], std::make_unique<EePosition>(), w.ee_tracking,
-                      w.ee_tracking_terminal);
-  costs_.emplace_back(kCostTermNames[kTorqueReg],
-                      std::make_unique<TorqueRegularisation>(w.torque_w), w.torque_reg, 0.0);
-  costs_.emplace_back(kCostTermNames[kEeOrientation], std::make_unique<EeOrientation>(nv),
-                      w.ee_orientation, w.ee_orientation);
-}
+CostSum::CostSum(std::vector<Cost> terms) : costs_(std::move(terms)) { checkTermList(costs_); }
 
 int CostSum::index(std::string_view name) const {
   for (int i = 0; i < size(); ++i)
@@ -48,8 +33,9 @@ bool CostSum::needs(const std::vector<CostData>& d, unsigned what) const {
 
 // A term whose weight is 0 at the node is skipped, so it reads nothing there
 // (no orientation is computed while its term is off, no NaN of it enters).
-double CostSum::value(std::vector<CostData>& d, const NodePoint& p, CostTerms* terms) const {
+double CostSum::value(std::vector<CostData>& d, const NodePoint& p, TermValues* terms) const {
   double sum = 0;
+  if (terms) *terms = TermValues{{}, size()};
   for (int i = 0; i < size(); ++i) {
     if (d[i].weight == 0) continue;
     const double v = costs_[i].value(d[i], p);

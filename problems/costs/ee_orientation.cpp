@@ -1,37 +1,44 @@
 #include "problems/costs/ee_orientation.h"
 
 #include <cmath>
+#include <stdexcept>
+
+#include "problems/keys.h"
 
 namespace mpc {
 
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-namespace {
-struct EeOrientationData : ResidualData {
-  explicit EeOrientationData(int nv)
-      : ResidualData(3),
-        reference(Eigen::Quaterniond::Identity()),
-        reference_t(Matrix3d::Identity()),
-        jr_inv(Matrix3d::Identity()),
-        jac(Matrix3X::Zero(3, nv)) {}
-  Eigen::Quaterniond reference;
-  Matrix3d reference_t;  // R_k^T
-  Matrix3d jr_inv;       // J_r^{-1}(r), from calc
-  Matrix3X jac;          // dr/dq, for the Gauss-Newton Hessian
-};
+EeOrientation::Data::Data(int nv)
+    : ResidualData(3),
+      reference_(Eigen::Quaterniond::Identity()),
+      reference_t_(Matrix3d::Identity()),
+      jr_inv_(Matrix3d::Identity()),
+      jac_(Matrix3X::Zero(3, nv)) {}
 
+void EeOrientation::Data::setReference(const Eigen::Quaterniond& q) {
+  const double norm = q.norm();
+  // A C string: a std::string per call would allocate on every control cycle.
+  if (!(std::isfinite(norm) && norm > 0))
+    throw std::invalid_argument("orientation reference must be a nonzero quaternion");
+  reference_ = q.normalized();
+  reference_t_ = reference_.toRotationMatrix().transpose();
+}
+
+using Data = EeOrientation::Data;
+
+namespace {
 Matrix3d skew(const Vector3d& v) {
   Matrix3d m;
   m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
   return m;
 }
-
-// dr/dq = J_r^{-1} R^T J_w into d.jac.
-void orientationJacobian(EeOrientationData& d, const NodePoint& p) {
-  d.jac.noalias() = (d.jr_inv * p.dyn.ee_rot.transpose()) * p.dyn.ee_ang_jac;
-}
 }  // namespace
+
+void EeOrientation::orientationJacobian(Data& d, const NodePoint& p) {
+  d.jac_.noalias() = (d.jr_inv_ * p.dyn.ee_rot.transpose()) * p.dyn.ee_ang_jac;
+}
 
 Vector3d rotationLog(const Matrix3d& rotation) {
   Eigen::Quaterniond q(rotation);
@@ -55,52 +62,78 @@ Matrix3d rightJacobianInverse(const Vector3d& r) {
   return Matrix3d::Identity() + 0.5 * k + coefficient * (k * k);
 }
 
-EeOrientation::EeOrientation(int nv) : Residual(3, kNeedsSiteRotation), nv_(nv) {}
+EeOrientation::EeOrientation(const TermContext& context,
+                             std::optional<Eigen::Quaterniond> reference)
+    : Residual(3, kNeedsSiteRotation), nv_(context.dynamics.nv()), given_(reference) {
+  if (reference) {
+    const double norm = reference->norm();
+    if (!(std::isfinite(norm) && norm > 0))
+      throw std::invalid_argument("ee_orientation: the reference must be a nonzero quaternion");
+    start_ = reference->normalized();
+  } else {
+    const auto d = context.dynamics.createData();
+    d->with_site_rotation = true;
+    context.dynamics.kinematics(*d, context.x_ref.head(nv_), false);
+    start_ = Eigen::Quaterniond(d->ee_rot);
+  }
+}
 
 std::unique_ptr<ResidualData> EeOrientation::createData() const {
-  return std::make_unique<EeOrientationData>(nv_);
+  auto d = std::make_unique<Data>(nv_);
+  // As given: a derived reference is a rotation matrix's quaternion, which
+  // normalising again would move in its last bits.
+  d->reference_ = start_;
+  d->reference_t_ = start_.toRotationMatrix().transpose();
+  return d;
 }
 
-void EeOrientation::setReference(ResidualData& data, const Eigen::Quaterniond& q) {
-  auto& d = static_cast<EeOrientationData&>(data);
-  d.reference = q;
-  d.reference_t = q.toRotationMatrix().transpose();
+nlohmann::json EeOrientation::keys() const {
+  // Left out when derived: a config may not spell a default as null.
+  if (!given_) return nlohmann::json::object();
+  return {{"reference", {given_->w(), given_->x(), given_->y(), given_->z()}}};
 }
 
-const Eigen::Quaterniond& EeOrientation::reference(const ResidualData& d) {
-  return static_cast<const EeOrientationData&>(d).reference;
+std::shared_ptr<const Residual> makeEeOrientation(Params& keys, const TermContext& context) {
+  // [w, x, y, z], of unit norm within 1e-6 (then normalised to it).
+  const Vec q = keys::vector(keys, "reference", Vec(), 4);
+  if (q.size() == 0) return std::make_shared<EeOrientation>(context, std::nullopt);
+  if (!(std::abs(q.norm() - 1) <= 1e-6))
+    keys::fail(keys.keyPath("reference"),
+               "must be a unit quaternion [w, x, y, z] (norm within 1e-6 of 1, got " +
+                   keys::show(q.norm()) + ")");
+  return std::make_shared<EeOrientation>(context, Eigen::Quaterniond(q[0], q[1], q[2], q[3]));
 }
 
 void EeOrientation::calc(ResidualData& data, const NodePoint& p) const {
-  auto& d = static_cast<EeOrientationData&>(data);
+  auto& d = static_cast<Data&>(data);
   // Through a fixed-size map: GCC 12 misreads a Vector3d assigned to a
   // dynamic vector as an AVX read past its end (-Warray-bounds).
   Eigen::Map<Vector3d> r(d.r.data());
-  r = rotationLog(d.reference_t * p.dyn.ee_rot);
-  d.jr_inv = rightJacobianInverse(r);
+  r = rotationLog(d.reference_t_ * p.dyn.ee_rot);
+  d.jr_inv_ = rightJacobianInverse(r);
 }
 
 void EeOrientation::jacobians(ResidualData& data, const NodePoint& p, Mat& rx, Mat& ru) const {
-  auto& d = static_cast<EeOrientationData&>(data);
+  auto& d = static_cast<Data&>(data);
   orientationJacobian(d, p);
   rx.setZero();
-  rx.leftCols(nv_) = d.jac;
+  rx.leftCols(nv_) = d.jac_;
   ru.setZero();
 }
 
 // c J_w^T R J_r^{-T} g: two 3x3 products and one 3 x nv, no Jacobian formed.
 void EeOrientation::addVjp(ResidualData& data, const NodePoint& p, double c, const Vec& g,
                            CostDerivatives& out) const {
-  auto& d = static_cast<EeOrientationData&>(data);
-  const Vector3d world = p.dyn.ee_rot * (d.jr_inv.transpose() * Vector3d(g));
+  auto& d = static_cast<Data&>(data);
+  const Vector3d world = p.dyn.ee_rot * (d.jr_inv_.transpose() * Vector3d(g));
   out.lx.head(nv_).noalias() += c * p.dyn.ee_ang_jac.transpose() * world;
 }
 
 void EeOrientation::addGaussNewton(ResidualData& data, const NodePoint& p, double c,
                                    CostDerivatives& out) const {
-  auto& d = static_cast<EeOrientationData&>(data);
+  auto& d = static_cast<Data&>(data);
   orientationJacobian(d, p);
-  out.lxx.topLeftCorner(nv_, nv_).noalias() += c * d.jac.transpose() * d.jac;
+  out.lxx.topLeftCorner(nv_, nv_).noalias() += c * d.jac_.transpose() * d.jac_;
 }
 
 }  // namespace mpc

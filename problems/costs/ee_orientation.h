@@ -14,7 +14,10 @@
 
 #include <Eigen/Geometry>
 
+#include <optional>
+
 #include "problems/costs/residual.h"
+#include "problems/params.h"
 
 namespace mpc {
 
@@ -25,12 +28,27 @@ Eigen::Matrix3d rightJacobianInverse(const Eigen::Vector3d& r);
 
 class EeOrientation : public Residual {
  public:
-  explicit EeOrientation(int nv);
+  struct Data : ResidualData {
+    explicit Data(int nv);
+    // The node's reference R_k (world from site): any finite nonzero
+    // quaternion, normalised here; throws std::invalid_argument otherwise.
+    void setReference(const Eigen::Quaterniond& q);
+    const Eigen::Quaterniond& reference() const { return reference_; }
+
+   private:
+    friend class EeOrientation;
+    Eigen::Quaterniond reference_;
+    Eigen::Matrix3d reference_t_;  // R_k^T
+    Eigen::Matrix3d jr_inv_;       // J_r^{-1}(r), from calc
+    Matrix3X jac_;                 // dr/dq, for the Gauss-Newton Hessian
+  };
+
+  // Every node starts at reference (normalised; unset: the site's
+  // orientation at context.x_ref's configuration). Throws
+  // std::invalid_argument on a zero or non-finite reference.
+  EeOrientation(const TermContext& context, std::optional<Eigen::Quaterniond> reference);
   std::unique_ptr<ResidualData> createData() const override;
-  // The node's reference, a unit quaternion (world from site), in data this
-  // residual created.
-  static void setReference(ResidualData& d, const Eigen::Quaterniond& q);
-  static const Eigen::Quaterniond& reference(const ResidualData& d);
+  nlohmann::json keys() const override;
 
   void calc(ResidualData& d, const NodePoint& p) const override;
   void jacobians(ResidualData& d, const NodePoint& p, Mat& rx, Mat& ru) const override;
@@ -40,7 +58,16 @@ class EeOrientation : public Residual {
                       CostDerivatives& out) const override;
 
  private:
+  // dr/dq = J_r^{-1} R^T J_w into d.jac_, after calc.
+  static void orientationJacobian(Data& d, const NodePoint& p);
+
   int nv_;
+  std::optional<Eigen::Quaterniond> given_;  // as the entry gave it (the metrics echo it)
+  Eigen::Quaterniond start_;                 // every node's reference to begin with
 };
+
+// An ocp.costs entry's key: reference, [w, x, y, z] of norm 1 within 1e-6
+// (default: the site's orientation at x_ref).
+std::shared_ptr<const Residual> makeEeOrientation(Params& keys, const TermContext& context);
 
 }  // namespace mpc

@@ -1,29 +1,36 @@
 #include "problems/costs/ee_position.h"
 
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
 namespace mpc {
 
-namespace {
-struct EePositionData : ResidualData {
-  EePositionData() : ResidualData(3), target(Eigen::Vector3d::Zero()) {}
-  Eigen::Vector3d target;
-};
-}  // namespace
-
-EePosition::EePosition() : Residual(3, kNeedsSitePosition) {}
-
-std::unique_ptr<ResidualData> EePosition::createData() const {
-  return std::make_unique<EePositionData>();
+EePosition::EePosition(double reaching_weight, double reaching_terminal_weight)
+    : Residual(3, kNeedsSitePosition),
+      reaching_(reaching_weight),
+      reaching_terminal_(reaching_terminal_weight) {
+  for (double w : {reaching_weight, reaching_terminal_weight})
+    if (!(std::isfinite(w) && w >= 0))
+      throw std::invalid_argument("ee_position: reaching weights must be finite and >= 0");
 }
 
-void EePosition::setTarget(ResidualData& d, const Eigen::Vector3d& p) {
-  static_cast<EePositionData&>(d).target = p;
+std::unique_ptr<ResidualData> EePosition::createData() const { return std::make_unique<Data>(); }
+
+nlohmann::json EePosition::keys() const {
+  return {{"reaching_weight", reaching_}, {"reaching_terminal_weight", reaching_terminal_}};
 }
 
-const Eigen::Vector3d& EePosition::target(const ResidualData& d) {
-  return static_cast<const EePositionData&>(d).target;
+std::shared_ptr<const Residual> makeEePosition(Params& keys, const TermContext& context) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double reaching = keys.number("reaching_weight", 1.0, 0, inf);
+  const double terminal = keys.number("reaching_terminal_weight", 10 * context.dt_s, 0, inf);
+  return std::make_shared<EePosition>(reaching, terminal);
 }
 
-void EePosition::calc(ResidualData& d, const NodePoint& p) const { d.r = p.dyn.ee_pos - target(d); }
+void EePosition::calc(ResidualData& d, const NodePoint& p) const {
+  d.r = p.dyn.ee_pos - static_cast<const Data&>(d).target;
+}
 
 void EePosition::jacobians(ResidualData&, const NodePoint& p, Mat& rx, Mat& ru) const {
   rx.setZero();

@@ -1,18 +1,28 @@
 // The end-effector position residual r = p_ee(q) - p_k, p_k the node's target
-// (the task's tracking term).
+// (the task's tracking term: the task drives the list's first term of this
+// type). Its entry's keys: reaching_weight and reaching_terminal_weight, the
+// weights of the authors' reaching phase (before the task's start; the
+// entry's weight and terminal_weight hold from the start).
 #pragma once
 
 #include "problems/costs/residual.h"
+#include "problems/params.h"
 
 namespace mpc {
 
 class EePosition : public Residual {
  public:
-  EePosition();
+  struct Data : ResidualData {
+    Data() : ResidualData(3), target(Eigen::Vector3d::Zero()) {}
+    Eigen::Vector3d target;
+  };
+
+  // Throws std::invalid_argument on a negative or non-finite weight.
+  EePosition(double reaching_weight, double reaching_terminal_weight);
   std::unique_ptr<ResidualData> createData() const override;
-  // The node's target, in data this residual created.
-  static void setTarget(ResidualData& d, const Eigen::Vector3d& p);
-  static const Eigen::Vector3d& target(const ResidualData& d);
+  nlohmann::json keys() const override;
+  // The reaching phase's weight of a running or the terminal node.
+  double reachingWeight(bool terminal) const { return terminal ? reaching_terminal_ : reaching_; }
 
   void calc(ResidualData& d, const NodePoint& p) const override;
   void jacobians(ResidualData& d, const NodePoint& p, Mat& rx, Mat& ru) const override;
@@ -20,6 +30,12 @@ class EePosition : public Residual {
               CostDerivatives& out) const override;
   void addGaussNewton(ResidualData& d, const NodePoint& p, double c,
                       CostDerivatives& out) const override;
+
+ private:
+  double reaching_, reaching_terminal_;
 };
+
+// An ocp.costs entry's keys: reaching_weight (default 1), reaching_terminal_weight (default 10 dt).
+std::shared_ptr<const Residual> makeEePosition(Params& keys, const TermContext& context);
 
 }  // namespace mpc

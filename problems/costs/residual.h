@@ -12,6 +12,7 @@
 #pragma once
 
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "problems/dynamics.h"
 
@@ -44,14 +45,30 @@ enum Needs : unsigned {
   kNeedsControl = 1u << 3,       // u: the term has no terminal part
 };
 
-// Per-node scratch and per-node parameters (a target) of one residual.
+// Per-node scratch and per-node parameters (a target) of one residual. A
+// residual with per-node parameters derives its own Data from this and
+// declares it as `Data`, which Ocp::termData hands out typed.
 struct ResidualData {
   explicit ResidualData(int size) : r(Vec::Zero(size)) {}
   virtual ~ResidualData() = default;
   Vec r;
 };
 
-// Immutable, shared by every node; what differs per node lives in its data.
+// What a residual's factory may read besides its config entry: the model (the
+// orientation term's default reference is the site's orientation at x_ref),
+// the OCP's reference state, its node interval and the model's scales of the
+// state and the torque (ocp.weights.state_w and torque_w, from the model's
+// defaults; empty when it has none).
+struct TermContext {
+  const DynamicsProvider& dynamics;
+  const Vec& x_ref;
+  double dt_s;
+  const Vec& state_w;
+  const Vec& torque_w;
+};
+
+// Immutable, shared by every node and every OCP built from the same settings;
+// what differs per node lives in its data.
 class Residual {
  public:
   Residual(int size, unsigned needs) : size_(size), needs_(needs) {}
@@ -61,6 +78,9 @@ class Residual {
   virtual std::unique_ptr<ResidualData> createData() const {
     return std::make_unique<ResidualData>(size_);
   }
+  // The residual's own keys of its ocp.costs entry, resolved (the metrics
+  // file's config echoes them).
+  virtual nlohmann::json keys() const { return nlohmann::json::object(); }
 
   // d.r at p.
   virtual void calc(ResidualData& d, const NodePoint& p) const = 0;

@@ -1,5 +1,7 @@
 #include "problems/costs/torque_regularisation.h"
 
+#include "problems/keys.h"
+
 namespace mpc {
 
 namespace {
@@ -15,6 +17,16 @@ TorqueRegularisation::TorqueRegularisation(Vec weights)
 
 std::unique_ptr<ResidualData> TorqueRegularisation::createData() const {
   return std::make_unique<TorqueData>(size());
+}
+
+nlohmann::json TorqueRegularisation::keys() const {
+  return {{"torque_w", std::vector<double>(t_.data(), t_.data() + t_.size())}};
+}
+
+std::shared_ptr<const Residual> makeTorqueRegularisation(Params& keys, const TermContext& context) {
+  const int nv = context.dynamics.nv();
+  const Vec fallback = context.torque_w.size() ? context.torque_w : Vec::Ones(nv);
+  return std::make_shared<TorqueRegularisation>(keys::nonNegativeVector(keys, "torque_w", fallback, nv));
 }
 
 void TorqueRegularisation::calc(ResidualData& d, const NodePoint& p) const {

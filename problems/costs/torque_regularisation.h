@@ -6,6 +6,7 @@
 #pragma once
 
 #include "problems/costs/residual.h"
+#include "problems/params.h"
 
 namespace mpc {
 
@@ -13,6 +14,7 @@ class TorqueRegularisation : public Residual {
  public:
   explicit TorqueRegularisation(Vec weights);
   std::unique_ptr<ResidualData> createData() const override;
+  nlohmann::json keys() const override;
   void calc(ResidualData& d, const NodePoint& p) const override;
   void jacobians(ResidualData& d, const NodePoint& p, Mat& rx, Mat& ru) const override;
   void addVjp(ResidualData& d, const NodePoint& p, double c, const Vec& g,
@@ -23,5 +25,9 @@ class TorqueRegularisation : public Residual {
  private:
   Vec t_;
 };
+
+// An ocp.costs entry's key: torque_w, nu entries >= 0 (default: the model's,
+// ocp.weights.torque_w, else ones).
+std::shared_ptr<const Residual> makeTorqueRegularisation(Params& keys, const TermContext& context);
 
 }  // namespace mpc

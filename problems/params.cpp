@@ -1,4 +1,4 @@
-#include "solvers/params.h"
+#include "problems/params.h"
 
 #include <cmath>
 #include <sstream>

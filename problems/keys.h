@@ -1,12 +1,12 @@
 // Typed reads of config keys beyond Params's scalars, shared by the config
-// loader (harness/config.cpp) and the task types (harness/tasks/): errors
-// name the key path, as every config error does.
+// loader (harness/config.cpp), the task types (harness/tasks/) and the cost
+// terms (problems/costs/): errors name the key path, as every config error does.
 #pragma once
 
 #include <string>
 
 #include "problems/dynamics.h"
-#include "solvers/params.h"
+#include "problems/params.h"
 
 namespace mpc::keys {
 
@@ -25,5 +25,8 @@ double positive(Params& p, const std::string& key, double fallback, double max);
 void require(Params& p, const std::string& key);
 // An array of `size` numbers, or fallback when the key is absent.
 Vec vector(Params& p, const std::string& key, const Vec& fallback, int size);
+// The same with every entry >= 0 (per-entry weights); throws naming the key
+// when it is absent and fallback is empty (no default for this model).
+Vec nonNegativeVector(Params& p, const std::string& key, const Vec& fallback, int size);
 
 }  // namespace mpc::keys

@@ -1,4 +1,4 @@
-#include "harness/config_keys.h"
+#include "problems/keys.h"
 
 #include <filesystem>
 #include <limits>
@@ -49,6 +49,17 @@ Vec vector(Params& p, const std::string& key, const Vec& fallback, int size) {
            "must be a number (got " + j[i].dump() + ")");
     v[i] = j[i].get<double>();
   }
+  return v;
+}
+
+Vec nonNegativeVector(Params& p, const std::string& key, const Vec& fallback, int size) {
+  const Vec v = vector(p, key, fallback, size);
+  if (v.size() != size)
+    fail(p.keyPath(key), "has no default for this model (give its " + std::to_string(size) +
+                             " entries)");
+  for (int i = 0; i < size; ++i)
+    if (!(v[i] >= 0))
+      fail(p.keyPath(key) + "[" + std::to_string(i) + "]", "must be >= 0 (got " + show(v[i]) + ")");
   return v;
 }
 
