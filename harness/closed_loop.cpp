@@ -304,7 +304,7 @@ class Loop {
     r.target_m = targetAt(c_.task, t);
     r.ee_m = Eigen::Map<const Eigen::Vector3d>(plant_->site_xpos + 3 * site_);
     r.tracking_error_mm = 1000 * (r.ee_m - r.target_m).norm();
-    r.cost = controller_.runningCost(t, x_, applied);
+    r.cost = controller_.runningCost(x_, applied);
     r.solve_time_us = controller_.solveUs();
     r.iterations = controller_.lastSolve().iterations;
     r.force_n = pushForceAt(c_.disturbance, t);

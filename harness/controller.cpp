@@ -105,9 +105,8 @@ double Controller::solveUs() const {
   return solve_us_;
 }
 
-CostTerms Controller::runningCost(double t, const VecRef& x, const VecRef& u) {
-  return ocp_.runningTerms(x, u, targetAt(task_, t),
-                           runningTrackingWeight(ocp_.settings().weights, task_, t));
+TermValues Controller::runningCost(const VecRef& x, const VecRef& u) {
+  return ocp_.runningTerms(x, u);
 }
 
 void Controller::deliver() {

@@ -68,9 +68,10 @@ class Controller {
   double solveUs() const;
   bool missedDeadline() const { return solveUs() > deadline_us_; }
 
-  // The running cost's terms at cycle time t for the plant's state and
-  // applied torque (what the metrics report), tracking the task's target.
-  CostTerms runningCost(double t, const VecRef& x, const VecRef& u);
+  // The running cost's terms for the plant's state and applied torque (what
+  // the metrics report), with the targets and weights of the last update's
+  // node 0: the task's at that cycle's time.
+  TermValues runningCost(const VecRef& x, const VecRef& u);
 
   const Budget& budget() const { return budget_; }
   // A solve over it is late: the cycle (iterations), wall_us (the timed modes).
