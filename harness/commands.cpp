@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
 
 #include "harness/closed_loop.h"
 #include "harness/config.h"
 #include "harness/open_loop.h"
 #include "harness/output.h"
 #include "harness/tasks/registry.h"
+#include "problems/costs/cost_sum.h"
+#include "problems/dynamics.h"
 #include "solvers/registry.h"
 
 namespace mpc {
@@ -33,6 +36,8 @@ RunOutput runCommand(const std::string& config_path, const std::vector<std::stri
   options.progress = progress;
   RunResult run = runClosedLoop(config, options);
   run.metrics["time_series"] = std::filesystem::path(result.time_series_path).filename().string();
+  run.metrics["solver_roles"] = solverRoles(config.solver.name);
+  stampResult(run.metrics, "run");
   // The CSV first: a metrics file that exists always has its time series.
   writeFilesAtomically({{result.time_series_path,
                          timeSeriesCsv(run.cycles, run.torques_nm, run.positions_rad,
@@ -64,29 +69,61 @@ std::string solveCommand(const std::string& config_path, const std::vector<std::
   const std::string path = out.empty() ? defaultOutputPath(config_path, "-solve") : out;
   checkOutputPath(path, "--out");
   const Config config = loadConfig(config_path, overrides);
-  const nlohmann::json result = compareSolvers(config, solvers.empty() ? solverNames() : solvers);
-  writeFilesAtomically({{path, result.dump(2) + "\n"}});
+  nlohmann::json result = compareSolvers(config, solvers.empty() ? solverNames() : solvers);
+  writeFilesAtomically({{path, stampResult(result, "solve").dump(2) + "\n"}});
   return path;
 }
 
-std::string listText() {
-  std::string text = "solvers:";
-  for (const auto& n : solverNames()) text += " " + n;
-  text += "\nscenarios:";
-  for (const char* n : kScenarioNames) text += std::string(" ") + n;
-  text += "\ntasks:";
-  for (const auto& n : taskTypeNames()) text += " " + n;
-  text += "\nproviders:";
-  for (const char* n : kDynamicsProviderNames) text += std::string(" ") + n;
-  // The models are the files themselves, so a model added there is listed
-  // without a name table to keep in step (a config names one by path).
+namespace {
+// The models are the files themselves, so a model added there is listed
+// without a name table to keep in step (a config names one by path).
+std::vector<std::string> modelNames() {
   std::vector<std::string> models;
   for (const auto& entry :
        std::filesystem::directory_iterator(std::string(MPC_SOURCE_DIR) + "/problems/models"))
     if (entry.path().extension() == ".xml") models.push_back(entry.path().stem().string());
   std::sort(models.begin(), models.end());
-  text += "\nmodels:";
-  for (const auto& n : models) text += " " + n;
+  return models;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& n : names) text += " " + n;
+  return text;
+}
+}  // namespace
+
+nlohmann::json listJson() {
+  nlohmann::json solvers = nlohmann::json::array();
+  for (const auto& n : solverNames()) solvers.push_back({{"name", n}, {"roles", solverRoles(n)}});
+  // The constraint families are the keys of the resolved config's
+  // constraints section, as every run's metrics file holds it.
+  const nlohmann::json config =
+      toJson(loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/circle.json"));
+  nlohmann::json families = nlohmann::json::array();
+  for (const auto& family : config.at("constraints").items()) families.push_back(family.key());
+  nlohmann::json kinds = nlohmann::json::object();
+  for (const auto& [kind, schema] : kResultSchemas) kinds[kind] = schema;
+  return {{"solvers", solvers},
+          {"scenarios", std::vector<std::string>(std::begin(kScenarioNames),
+                                                 std::end(kScenarioNames))},
+          {"tasks", taskTypeNames()},
+          {"providers", std::vector<std::string>(std::begin(kDynamicsProviderNames),
+                                                 std::end(kDynamicsProviderNames))},
+          {"cost_terms", std::vector<std::string>(std::begin(kCostTermNames),
+                                                  std::end(kCostTermNames))},
+          {"constraint_families", families},
+          {"models", modelNames()},
+          {"result_kinds", kinds}};
+}
+
+std::string listText() {
+  const nlohmann::json list = listJson();
+  std::vector<std::string> solvers;
+  for (const auto& s : list["solvers"]) solvers.push_back(s["name"]);
+  std::string text = "solvers:" + joined(solvers);
+  for (const char* key : {"scenarios", "tasks", "providers", "models"})
+    text += std::string("\n") + key + ":" + joined(list[key].get<std::vector<std::string>>());
   return text + "\n";
 }
 

@@ -31,4 +31,10 @@ std::string solveCommand(const std::string& config_path, const std::vector<std::
 // mpcbench list: solvers, scenarios, dynamics providers and models, one kind a line.
 std::string listText();
 
+// mpcbench list --json: {"solvers": [{"name", "roles"}], "scenarios", "tasks",
+// "providers", "cost_terms", "constraint_families", "models", "result_kinds":
+// {kind: schema}}, from the registries themselves (the Python scripts and
+// the figures take their names from here or from the result files).
+nlohmann::json listJson();
+
 }  // namespace mpc

@@ -65,6 +65,10 @@ int main(int argc, char** argv) {
   soak->add_option("--sample-s", soak_options.sample_s,
                    "simulated seconds per sample (default 10)");
   CLI::App* list = app.add_subcommand("list", "list solvers, scenarios and dynamics providers");
+  bool list_json = false;
+  list->add_flag("--json", list_json,
+                 "as JSON: solvers with their roles, tasks, providers, scenarios, cost terms, "
+                 "constraint families, models, result kinds");
   CLI::App* render = app.add_subcommand(
       "render", "replay a run in MuJoCo offscreen (EGL) to an H.264 MP4 through ffmpeg");
   std::string metrics;
@@ -110,7 +114,7 @@ int main(int argc, char** argv) {
       mpc::renderCommand(metrics, out, render_options);
       std::cout << out << "\n";
     } else {
-      std::cout << mpc::listText();
+      std::cout << (list_json ? mpc::listJson().dump(2) + "\n" : mpc::listText());
     }
   } catch (const mpc::InputError& e) {
     return error(e.what(), 2);

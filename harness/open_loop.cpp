@@ -40,7 +40,10 @@ nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& s
   Ocp& ocp = problem.ocp;
   const Trajectory& guess = problem.guess;
 
-  nlohmann::json out = {{"t0_s", t0}, {"config", toJson(c)}, {"build", buildInfo()}};
+  nlohmann::json out = {{"t0_s", t0},
+                        {"config", toJson(c)},
+                        {"build", buildInfo()},
+                        {"solvers", nlohmann::json::object()}};
   const BudgetConfig& b = c.solver.budget;
   for (const std::string& name : solvers) {
     SolverConfig sc = c.solver;
@@ -77,12 +80,14 @@ nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& s
       iterations.push_back({{"cost", finiteOrNull(it.cost)},
                             {"grad_norm", finiteOrNull(it.grad_norm)},
                             {"elapsed_us", it.elapsed_us}});
-    out[name] = {
+    nlohmann::json& entry = out["solvers"][name];
+    entry = {
         {"iterations", iterations},           {"initial_cost", finiteOrNull(r.initial_cost)},
         {"final_cost", finiteOrNull(r.cost)}, {"final_grad_norm", finiteOrNull(r.grad_norm)},
         {"status", toString(r.status)},       {"elapsed_us", r.elapsed_us},
-        {"params", solver->parameters()},     {"budget", budget_json}};
-    if (!divergence.empty()) out[name]["divergence"] = divergence;
+        {"params", solver->parameters()},     {"budget", budget_json},
+        {"roles", solverRoles(name)}};
+    if (!divergence.empty()) entry["divergence"] = divergence;
   }
   return out;
 }

@@ -25,8 +25,9 @@ struct OpenLoopProblem {
 // microbenchmarks time the same one).
 OpenLoopProblem openLoopProblem(const Config& config);
 
-// {solver name: {iterations: [{cost, grad_norm, elapsed_us}], initial_cost,
-// final_cost, status, ...}, "t0_s", "config", "build"}. The config's
+// {"t0_s", "config", "build", "solvers": {solver name: {iterations: [{cost,
+// grad_norm, elapsed_us}], initial_cost, final_cost, status, roles, ...}}}
+// (mpcbench solve stamps it kind "solve"). The config's
 // solver.params go to solver.name; the other solvers get their defaults.
 // Throws InputError naming --solvers on an unknown or repeated name.
 nlohmann::json compareSolvers(const Config& config, const std::vector<std::string>& solvers);

@@ -69,6 +69,36 @@ void writeFilesAtomically(const std::vector<OutputFile>& files) {
   }
 }
 
+nlohmann::json& stampResult(nlohmann::json& doc, const std::string& kind) {
+  for (const auto& [name, schema] : kResultSchemas)
+    if (kind == name) {
+      doc["kind"] = kind;
+      doc["schema"] = schema;
+      return doc;
+    }
+  throw std::logic_error("stampResult: no result kind '" + kind + "'");
+}
+
+void checkResult(const nlohmann::json& doc, const std::string& kind, const std::string& path,
+                 const std::string& what) {
+  const std::string where = what + " " + path + ": ";
+  if (!doc.is_object()) throw InputError(where + "not a result file (not a JSON object)");
+  const auto k = doc.find("kind");
+  if (k == doc.end() || !k->is_string())
+    throw InputError(where + "kind: missing (not a result file of mpcbench, or an old one)");
+  if (*k != kind)
+    throw InputError(where + "kind: is \"" + k->get<std::string>() + "\", expected \"" + kind +
+                     "\"");
+  int expected = 0;
+  for (const auto& [name, schema] : kResultSchemas)
+    if (kind == name) expected = schema;
+  const auto s = doc.find("schema");
+  if (s == doc.end() || !s->is_number_integer() || s->get<long>() != expected)
+    throw InputError(where + "schema: is " + (s == doc.end() ? "missing" : s->dump()) +
+                     ", this mpcbench reads " + std::to_string(expected) +
+                     " (rerun the run with this build)");
+}
+
 void checkOutputPath(const std::string& path, const std::string& what) {
   namespace fs = std::filesystem;
   if (path.empty() || fs::path(path).filename().empty())

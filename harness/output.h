@@ -1,12 +1,29 @@
 // Result files: written whole or not at all, where the user expects them.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "harness/metrics.h"
 
 namespace mpc {
+
+// Every result file says what it is: "kind" (run: mpcbench run's metrics,
+// solve: mpcbench solve's study, soak: mpcbench soak's samples) and "schema",
+// its layout's version, raised whenever a reader would misread the old one.
+// The Python readers (harness/orchestration/results.py) check both.
+const std::pair<const char*, int> kResultSchemas[] = {{"run", 1}, {"solve", 1}, {"soak", 1}};
+
+// doc with its "kind" and "schema" set; throws std::logic_error for a kind
+// not in kResultSchemas.
+nlohmann::json& stampResult(nlohmann::json& doc, const std::string& kind);
+
+// The kind and schema of a result file read back: throws InputError
+// "WHAT PATH: KEY: ..." unless doc is an object of that kind and schema.
+void checkResult(const nlohmann::json& doc, const std::string& kind, const std::string& path,
+                 const std::string& what);
 
 struct OutputFile {
   std::string path, content;

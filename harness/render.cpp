@@ -97,6 +97,7 @@ Run readRun(const std::string& metrics_path, const std::string& what) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(what + " " + metrics_path + ": not a metrics file (" + e.what() + ")");
   }
+  checkResult(m, "run", metrics_path, what);
   Run run;
   std::string csv, model, ee_site, body;
   try {

@@ -165,7 +165,7 @@ std::string soakCommand(const std::string& config_path, std::vector<std::string>
     result["diverged_at_cycle"] = loop.diverged_at;
     result["divergence"] = loop.cause;
   }
-  writeFilesAtomically({{out, result.dump(2) + "\n"}});
+  writeFilesAtomically({{out, stampResult(result, "soak").dump(2) + "\n"}});
   return c.scenario + "/" + c.solver.name + ": " + result["status"].get<std::string>() + ", " +
          std::to_string(loop.cycles) + " cycles, " + std::to_string(c.disturbance.pushes.size()) +
          " pushes, " + std::to_string(sampler.samples().size()) + " samples -> " + out;

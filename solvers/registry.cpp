@@ -2,7 +2,6 @@
 
 #include <functional>
 #include <stdexcept>
-#include <utility>
 
 #include "solvers/agd.h"
 #include "solvers/agd_al.h"
@@ -17,37 +16,48 @@ namespace mpc {
 
 namespace {
 using Factory = std::function<std::unique_ptr<Solver>()>;
-const std::vector<std::pair<std::string, Factory>>& factories() {
-  static const std::vector<std::pair<std::string, Factory>> table = {
-      {"agd", [] { return std::make_unique<AgdSolver>(); }},
-      {"agd-al", [] { return std::make_unique<AgdAlSolver>(); }},
-      {"ddp", [] { return std::make_unique<DdpSolver>(); }},
-      {"ddp-al", [] { return std::make_unique<DdpAlSolver>(); }},
-      {"ddp-box", [] { return std::make_unique<DdpBoxSolver>(); }},
-      {"gd", [] { return std::make_unique<GdSolver>(); }},
-      {"ipopt", [] { return std::make_unique<IpoptSolver>(); }},
-      {"nesterov", [] { return std::make_unique<NesterovSolver>(); }},
+struct Entry {
+  std::string name;
+  Factory make;
+  std::vector<std::string> roles;  // solverRoles()
+};
+const std::vector<Entry>& factories() {
+  static const std::vector<Entry> table = {
+      {"agd", [] { return std::make_unique<AgdSolver>(); }, {}},
+      {"agd-al", [] { return std::make_unique<AgdAlSolver>(); }, {"handles_constraints"}},
+      {"ddp", [] { return std::make_unique<DdpSolver>(); }, {}},
+      {"ddp-al", [] { return std::make_unique<DdpAlSolver>(); },
+       {"handles_constraints", "handles_control_bounds"}},
+      {"ddp-box", [] { return std::make_unique<DdpBoxSolver>(); }, {"handles_control_bounds"}},
+      {"gd", [] { return std::make_unique<GdSolver>(); }, {}},
+      {"ipopt", [] { return std::make_unique<IpoptSolver>(); },
+       {"reference", "handles_constraints", "handles_control_bounds"}},
+      {"nesterov", [] { return std::make_unique<NesterovSolver>(); }, {}},
   };
   return table;
+}
+
+const Entry& entry(const std::string& name) {
+  for (const Entry& e : factories())
+    if (e.name == name) return e;
+  std::string valid;
+  for (const auto& n : solverNames()) valid += (valid.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown solver '" + name + "' (valid: " + valid + ")");
 }
 }  // namespace
 
 std::vector<std::string> solverNames() {
   std::vector<std::string> names;
-  for (const auto& f : factories()) names.push_back(f.first);
+  for (const Entry& e : factories()) names.push_back(e.name);
   return names;
 }
 
+std::vector<std::string> solverRoles(const std::string& name) { return entry(name).roles; }
+
 std::unique_ptr<Solver> makeSolver(const std::string& name, const nlohmann::json& params) {
-  for (const auto& f : factories()) {
-    if (f.first != name) continue;
-    auto solver = f.second();
-    solver->setParameters(params);
-    return solver;
-  }
-  std::string valid;
-  for (const auto& n : solverNames()) valid += (valid.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown solver '" + name + "' (valid: " + valid + ")");
+  auto solver = entry(name).make();
+  solver->setParameters(params);
+  return solver;
 }
 
 }  // namespace mpc
