@@ -135,7 +135,7 @@ gtest_discover_tests(allocation_test WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DI
 # The regression gate must be able to fail: one AGD iteration with a tiny step
 # has to trip it, naming the metric.
 add_test(NAME Gate.FailsOnADegradedSolver
-  COMMAND sh -c "! /usr/bin/python3 harness/gate.py --mpcbench $<TARGET_FILE:mpcbench> --override agd:solver.budget.iterations=1 --override agd:solver.params.alpha=1e-4 > ${CMAKE_CURRENT_BINARY_DIR}/gate-degraded.log 2>&1 && grep -q 'FAIL circle-agd tracking_error_mm.rms' ${CMAKE_CURRENT_BINARY_DIR}/gate-degraded.log"
+  COMMAND sh -c "! /usr/bin/python3 harness/orchestration gate --mpcbench $<TARGET_FILE:mpcbench> --override agd:solver.budget.iterations=1 --override agd:solver.params.alpha=1e-4 > ${CMAKE_CURRENT_BINARY_DIR}/gate-degraded.log 2>&1 && grep -q 'FAIL circle-agd tracking_error_mm.rms' ${CMAKE_CURRENT_BINARY_DIR}/gate-degraded.log"
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The Python fuzz loop replays its targets' corpora, the gate and sweep files'
@@ -147,18 +147,26 @@ add_test(NAME FuzzCorpus.EveryGateAndSweepInputLoadsOrIsRejectedInOneLine
 # plots/report.py's verdicts (quality, cost per iteration) on synthetic metrics.
 add_test(NAME Report.Verdicts COMMAND /usr/bin/python3 tests/report_test.py
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-# Python alone, no C++ of the suite: make test-asan leaves them out.
+# harness/orchestration's result files (kind, schema, atomic writes), the
+# reproduce job list's sweep lines, and no solver, term or family names kept
+# in Python (against this build's `mpcbench list --json`).
+add_test(NAME Results.KindSchemaJobsAndNoNameLists COMMAND /usr/bin/python3 tests/results_test.py
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(Results.KindSchemaJobsAndNoNameLists PROPERTIES
+  ENVIRONMENT MPCBENCH=$<TARGET_FILE:mpcbench>)
+# Python alone (Results asks mpcbench for its list, covered in C++ by Cli.ListJson*):
+# make test-asan leaves them out.
 set_tests_properties(Report.Verdicts FuzzCorpus.EveryGateAndSweepInputLoadsOrIsRejectedInOneLine
-  PROPERTIES LABELS python)
+  Results.KindSchemaJobsAndNoNameLists PROPERTIES LABELS python)
 
-# harness/sweep.py: the grid and zip expansions, bad sweep files, and a tiny
+# harness/orchestration sweep: the grid and zip expansions, bad sweep files, and a tiny
 # real sweep through GNU parallel and harness/run_job.sh.
 add_test(NAME Sweep.ExpandsRunsAndCollects COMMAND /usr/bin/python3 tests/sweep_test.py
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(Sweep.ExpandsRunsAndCollects PROPERTIES
   ENVIRONMENT MPCBENCH=$<TARGET_FILE:mpcbench>)
 
-# harness/tune.py (the rule, bad tuning files, a tiny tuning twice) and the
+# harness/orchestration tune (the rule, bad tuning files, a tiny tuning twice) and the
 # frontier study end to end on a tiny grid through plots/frontier.py.
 add_test(NAME Tune.ChoosesByItsRuleDeterministically COMMAND /usr/bin/python3 tests/tune_test.py
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

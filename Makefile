@@ -37,7 +37,7 @@ build: deps
 
 test: build
 	ctest --test-dir $(BUILD) -j $(JOBS) --output-on-failure --timeout 600
-	$(PYTHON) harness/gate.py --mpcbench $(BUILD)/mpcbench
+	$(PYTHON) harness/orchestration gate --mpcbench $(BUILD)/mpcbench
 
 # Sanitizer builds, each in a directory of its own: -O1 without NDEBUG, so
 # that assert() and Eigen's index and size checks are live as well. (At -O2
@@ -105,10 +105,10 @@ fuzz: deps
 	if [ -n "$$failed" ]; then echo "make fuzz: crashes in:$$failed" >&2; exit 1; fi
 
 gate: build
-	$(PYTHON) harness/gate.py --mpcbench $(BUILD)/mpcbench
+	$(PYTHON) harness/orchestration gate --mpcbench $(BUILD)/mpcbench
 
 gate-update: build
-	$(PYTHON) harness/gate.py --mpcbench $(BUILD)/mpcbench --update
+	$(PYTHON) harness/orchestration gate --mpcbench $(BUILD)/mpcbench --update
 
 LATEST := results/latest
 bench: build
@@ -129,24 +129,24 @@ reproduce: build
 ROBUSTNESS_SWEEPS := payload delay noise friction mismatch
 robustness: build
 	@for s in $(ROBUSTNESS_SWEEPS); do \
-	  $(PYTHON) harness/sweep.py configs/sweeps/$$s.json --mpcbench $(BUILD)/mpcbench \
+	  $(PYTHON) harness/orchestration sweep configs/sweeps/$$s.json --mpcbench $(BUILD)/mpcbench \
 	    --out $(LATEST)/robustness/$$s || exit 1; done
 	$(PYTHON) plots/robustness.py $(LATEST)/robustness --out $(LATEST)/figures
 	@if [ -d $(LATEST)/runs ]; then $(PYTHON) plots/report.py $(LATEST); \
 	else echo "make robustness: figures in $(LATEST)/figures; make reproduce adds the section to REPORT.md"; fi
 
 # The frontier study into results/latest/frontier/: the tuning (configs/tuning.json,
-# harness/tune.py), Ipopt converged every cycle, the iterations per cycle of
+# harness/orchestration tune), Ipopt converged every cycle, the iterations per cycle of
 # every solver (configs/sweeps/frontier-solvers.json) and the control rates
 # (frontier-rate.json, one job at a time: wall-clock timing); figures and
 # frontier/FRONTIER.md, REPORT.md's section when make reproduce has run.
 # 9 min 54 s on 2 quiet cores (measured on a clean clone, December 2026);
 # reruns skip the runs that are up to date.
 FRONTIER := $(LATEST)/frontier
-SWEEP = $(PYTHON) harness/sweep.py configs/sweeps/frontier-$(1).json --mpcbench $(BUILD)/mpcbench \
+SWEEP = $(PYTHON) harness/orchestration sweep configs/sweeps/frontier-$(1).json --mpcbench $(BUILD)/mpcbench \
   --out $(FRONTIER)/$(1) $(2)
 frontier: build
-	$(PYTHON) harness/tune.py configs/tuning.json --mpcbench $(BUILD)/mpcbench --out $(FRONTIER)/tune
+	$(PYTHON) harness/orchestration tune configs/tuning.json --mpcbench $(BUILD)/mpcbench --out $(FRONTIER)/tune
 	$(call SWEEP,reference)
 	$(call SWEEP,solvers)
 	$(call SWEEP,rate,--jobs 1)

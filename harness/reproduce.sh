@@ -3,7 +3,8 @@
 #
 # Usage: harness/reproduce.sh MPCBENCH OUTDIR
 #
-# Runs the jobs of configs/reproduce.jobs in parallel on the local cores (GNU
+# Runs the jobs of configs/reproduce.jobs (its sweep lines expanded by
+# harness/orchestration/jobs.py) in parallel on the local cores (GNU
 # parallel), each into OUTDIR/runs/ and skipped when up to date (see
 # harness/run_job.sh); draws the figures into OUTDIR/figures/ (PNG and PDF);
 # renders videos of the disturbance runs (AGD | DDP) and of the AGD circle into
@@ -50,7 +51,8 @@ cd "$root"
 mkdir -p "$runs" "$figs"
 
 [[ -f $jobs_file ]] || { echo "reproduce: $jobs_file: no such job file" >&2; exit 2; }
-jobs=$(grep -v -e '^[[:space:]]*#' -e '^[[:space:]]*$' "$jobs_file")
+# The job lines, the file's `sweep FILE` lines expanded (exit 2 on a bad line).
+jobs=$("$python" -m harness.orchestration.jobs "$jobs_file") || exit 2
 echo "reproduce: $(wc -l <<< "$jobs") jobs of $jobs_file on $(nproc) cores -> $runs"
 start=$SECONDS
 if ! echo "$jobs" |

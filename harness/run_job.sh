@@ -50,7 +50,7 @@ if ((status)); then
   exit "$status"
 fi
 # Whole or not at all: a job killed while writing its stamp must not leave a
-# stamp that a collector (harness/sweep.py) could take for a finished job.
+# stamp that a collector (harness/orchestration/sweep.py) could take for a finished job.
 printf '%s\n' "$expected" > "$stamp.tmp.$$"
 mv "$stamp.tmp.$$" "$stamp"
 echo "reproduce: $name: done in $((SECONDS - start)) s"

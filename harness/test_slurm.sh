@@ -95,13 +95,13 @@ fi
 echo "test-slurm: one-node cluster up ($host, $(nproc) CPUs)"
 
 local_dir=$tmp/local slurm_dir=$tmp/slurm
-"$python" harness/sweep.py "$sweep_file" --mpcbench "$mpcbench" --out "$local_dir"
-"$python" harness/sweep.py "$sweep_file" --mpcbench "$mpcbench" --out "$slurm_dir" --jobs-only
+"$python" harness/orchestration sweep "$sweep_file" --mpcbench "$mpcbench" --out "$local_dir"
+"$python" harness/orchestration sweep "$sweep_file" --mpcbench "$mpcbench" --out "$slurm_dir" --jobs-only
 n=$(wc -l < "$slurm_dir/jobs.txt")
 # One array task per job line, as README.md shows for an existing cluster.
 sbatch --wait --array="1-$n" --chdir="$root" --output="$slurm_dir/task-%a.out" \
   --wrap "harness/run_job.sh '$mpcbench' '$slurm_dir/runs' \"\$(sed -n \"\${SLURM_ARRAY_TASK_ID}p\" '$slurm_dir/jobs.txt')\""
-"$python" harness/sweep.py "$sweep_file" --mpcbench "$mpcbench" --out "$slurm_dir" --collect-only
+"$python" harness/orchestration sweep "$sweep_file" --mpcbench "$mpcbench" --out "$slurm_dir" --collect-only
 "$python" - "$local_dir/sweep.json" "$slurm_dir/sweep.json" <<'EOF'
 import json, sys
 # Timing columns differ between two runs of one config (configs/README.md).

@@ -1,4 +1,4 @@
-// mpcbench and the regression gate (harness/gate.py) as a user runs them:
+// mpcbench and the regression gate (harness/orchestration/gate.py) as a user runs them:
 // exit codes, messages, files.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -7,9 +7,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "harness/config.h"
 #include "harness_support.h"
 #include "solvers/registry.h"
 
@@ -48,11 +50,11 @@ class Cli : public ::testing::Test {
     return shell(std::string(MPCBENCH_EXE) + " " + args, cwd);
   }
 
-  // Runs `harness/gate.py ARGS` against this build's mpcbench.
+  // Runs the gate (python3 -m harness.orchestration.gate ARGS) against this build's mpcbench.
   Outcome gate(const std::string& args) {
-    return shell(
-        "/usr/bin/python3 harness/gate.py --mpcbench " + std::string(MPCBENCH_EXE) + " " + args,
-        MPC_SOURCE_DIR);
+    return shell("/usr/bin/python3 -m harness.orchestration.gate --mpcbench " +
+                     std::string(MPCBENCH_EXE) + " " + args,
+                 MPC_SOURCE_DIR);
   }
 
   Outcome shell(const std::string& command_line, const fs::path& cwd) {
@@ -97,6 +99,39 @@ TEST_F(Cli, ListNamesEverySolverScenarioProviderAndModel) {
   EXPECT_NE(r.out.find("tasks: circle figure_eight waypoints trajectory\n"), std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("models: iiwa14 iiwa14_authors panda ur5e\n"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, ListJsonNamesSolversWithRolesTermsFamiliesAndResultKinds) {
+  const Outcome r = mpcbench("list --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto list = nlohmann::json::parse(r.out);
+  ASSERT_EQ(list["solvers"].size(), solverNames().size());
+  for (size_t i = 0; i < solverNames().size(); ++i) {
+    EXPECT_EQ(list["solvers"][i]["name"], solverNames()[i]);
+    EXPECT_EQ(list["solvers"][i]["roles"], nlohmann::json(solverRoles(solverNames()[i])));
+  }
+  // Exactly one reference, and it handles what the constrained circles ask of it.
+  int references = 0;
+  for (const auto& s : list["solvers"])
+    for (const auto& role : s["roles"]) {
+      EXPECT_TRUE(role == "reference" || role == "handles_constraints" ||
+                  role == "handles_control_bounds")
+          << role;
+      references += role == "reference";
+    }
+  EXPECT_EQ(references, 1);
+  const std::vector<std::string> ipopt = {"reference", "handles_constraints",
+                                          "handles_control_bounds"};
+  EXPECT_EQ(solverRoles("ipopt"), ipopt);
+  EXPECT_EQ(list["tasks"], nlohmann::json({"circle", "figure_eight", "waypoints", "trajectory"}));
+  EXPECT_EQ(list["providers"], nlohmann::json({"analytic", "mujoco-fd"}));
+  EXPECT_EQ(list["scenarios"].size(), std::size(kScenarioNames));
+  EXPECT_EQ(list["cost_terms"],
+            nlohmann::json({"state_reg", "ee_tracking", "torque_reg", "ee_orientation"}));
+  EXPECT_EQ(list["constraint_families"],
+            nlohmann::json({"ee_half_spaces", "joint_position", "joint_velocity", "torque"}));
+  EXPECT_EQ(list["result_kinds"], nlohmann::json({{"run", 1}, {"solve", 1}, {"soak", 1}}));
+  EXPECT_EQ(list["models"], nlohmann::json({"iiwa14", "iiwa14_authors", "panda", "ur5e"}));
 }
 
 TEST_F(Cli, EverySubcommandHasHelp) {
@@ -259,11 +294,14 @@ TEST_F(Cli, SolveRecordsEachSolversIterationsFromOneGuess) {
   const auto m = nlohmann::json::parse(slurp(out));
   EXPECT_EQ(m["t0_s"], 2.0);  // the circle's start
   EXPECT_TRUE(m["build"].contains("git_commit"));
-  EXPECT_FALSE(m.contains("nesterov"));
+  EXPECT_EQ(m["kind"], "solve");
+  EXPECT_EQ(m["schema"], 1);
+  EXPECT_FALSE(m["solvers"].contains("nesterov"));
   for (const char* name : {"agd", "gd"}) {
-    const auto& s = m.at(name);
+    const auto& s = m["solvers"].at(name);
+    EXPECT_EQ(s["roles"], nlohmann::json(solverRoles(name))) << name;
     ASSERT_EQ(s["iterations"].size(), 5u) << name;
-    EXPECT_EQ(s["initial_cost"], m["agd"]["initial_cost"]) << name;
+    EXPECT_EQ(s["initial_cost"], m["solvers"]["agd"]["initial_cost"]) << name;
     EXPECT_EQ(s["final_cost"], s["iterations"].back()["cost"]) << name;
     EXPECT_EQ(s["status"], "max_iterations") << name;
     for (size_t k = 1; k < 5; ++k)
@@ -312,7 +350,8 @@ TEST_F(Cli, CommandLineErrorsAreOneLineExitingTwo) {
                              (dir_ / "two.json").string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto two = nlohmann::json::parse(slurp(dir_ / "two.json"));
-  EXPECT_TRUE(two.contains("agd") && two.contains("gd") && !two.contains("ddp"));
+  const auto& both = two["solvers"];
+  EXPECT_TRUE(both.contains("agd") && both.contains("gd") && !both.contains("ddp"));
 }
 
 TEST_F(Cli, AnOutputPathThatIsNotARegularFileIsRefusedBeforeTheRun) {
@@ -395,15 +434,16 @@ TEST_F(Cli, ASolverDivergingInEqualComputeCalibrationIsADivergedResult) {
   r = mpcbench("solve configs/circle.json --solvers agd,ddp" + budget + "--out " + solve.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const auto s = nlohmann::json::parse(slurp(solve));
-  EXPECT_EQ(s["agd"]["status"], "diverged");
-  EXPECT_TRUE(s["agd"]["final_cost"].is_null());
-  EXPECT_EQ(s["ddp"]["status"], "max_iterations");
+  EXPECT_EQ(s["solvers"]["agd"]["status"], "diverged");
+  EXPECT_TRUE(s["solvers"]["agd"]["final_cost"].is_null());
+  EXPECT_EQ(s["solvers"]["ddp"]["status"], "max_iterations");
 }
 
 TEST_F(Cli, ABadGateFileOrArgumentIsOneLineExitingTwoBeforeAnyRun) {
   const std::string run =
       R"({"name": "r", "config": "circle.json", "solver": "agd", "thresholds": {"x": 1}})";
-  const std::string speed = R"("speed": {"iterations": 5, "max_agd_over_ddp_iteration_time": 1})";
+  const std::string speed =
+      R"("speed": {"iterations": 5, "solvers": ["agd", "ddp"], "max_iteration_time_ratio": 1})";
   const std::vector<std::pair<std::string, std::string>> files = {
       {"[]", "the document: must be an object"},
       {"{" + speed + "}", "runs: must be a non-empty array"},
@@ -435,9 +475,10 @@ TEST_F(Cli, ABadGateFileOrArgumentIsOneLineExitingTwoBeforeAnyRun) {
     EXPECT_EQ(r.code, 2) << args;
     EXPECT_EQ(r.err, message) << args;
   }
-  const Outcome r = shell(
-      "/usr/bin/python3 harness/gate.py --mpcbench /no/such/mpcbench --gate " + valid.string(),
-      MPC_SOURCE_DIR);
+  const Outcome r = shell("/usr/bin/python3 -m harness.orchestration.gate --mpcbench "
+                          "/no/such/mpcbench --gate " +
+                              valid.string(),
+                          MPC_SOURCE_DIR);
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "gate: --mpcbench /no/such/mpcbench: No such file or directory\n");
 }
@@ -448,7 +489,8 @@ TEST_F(Cli, GateUpdateRefusesToLearnThresholdsFromADivergedRun) {
           "set": {"duration_s": 0.1, "task.start_s": 0, "task.score_from_s": 0,
                   "solver.warmup_iterations": 0, "solver.params.alpha": 1e12},
           "thresholds": {"tracking_error_mm.rms": 100}}],
-          "speed": {"iterations": 5, "max_agd_over_ddp_iteration_time": 1}})";
+          "speed": {"iterations": 5, "solvers": ["agd", "ddp"],
+                    "max_iteration_time_ratio": 1}})";
   const fs::path file = write("gate.json", text);
   const Outcome r = gate("--gate " + file.string() + " --update");
   EXPECT_EQ(r.code, 1) << r.err;

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Faults survived: runs killed midway and writes that fail (MPCBENCH names the binary).
 
-- A sweep (harness/sweep.py on configs/sweeps/tiny.json, its jobs through
+- A sweep (harness/orchestration sweep on configs/sweeps/tiny.json, its jobs through
   harness/run_job.sh as make reproduce's) and make reproduce's jobs
   (harness/reproduce.sh on a job file of three) killed with SIGKILL, every
   process it started, once a first job has finished: every result file left is whole
@@ -133,7 +133,7 @@ class KilledMidway(unittest.TestCase):
         return rerun.stdout
 
     def test_sweep_killed_midway_then_rerun_counts_each_run_once(self):
-        command = [sys.executable, "harness/sweep.py", "configs/sweeps/tiny.json",
+        command = [sys.executable, "harness/orchestration", "sweep", "configs/sweeps/tiny.json",
                    "--mpcbench", MPCBENCH, "--out", self.dir, "--jobs", "2"]
         self.rerun_after_kill(command, 2)  # tiny.json zips two runs
         with open(os.path.join(self.dir, "sweep.csv"), newline="") as f:

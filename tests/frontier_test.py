@@ -53,13 +53,13 @@ class TinyFrontier(unittest.TestCase):
         tiny = os.path.join(tmp, "tuning.json")
         with open(tiny, "w") as f:
             json.dump(TINY, f)
-        self.python("harness/tune.py", tiny, "--mpcbench", mpcbench, "--out",
+        self.python("harness/orchestration", "tune", tiny, "--mpcbench", mpcbench, "--out",
                     os.path.join(study, "tune"))
         for name, doc in SWEEPS.items():
             path = os.path.join(tmp, f"{name}.json")
             with open(path, "w") as f:
                 json.dump(doc, f)
-            self.python("harness/sweep.py", path, "--mpcbench", mpcbench, "--out",
+            self.python("harness/orchestration", "sweep", path, "--mpcbench", mpcbench, "--out",
                         os.path.join(study, name))
 
         with open(os.path.join(study, "solvers", "sweep.json")) as f:

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Tests of harness/sweep.py: the grid and zip expansions, the errors of bad sweep
+"""Tests of harness/orchestration/sweep.py: the grid and zip expansions, the errors of bad sweep
 files, and a tiny real sweep end to end (MPCBENCH names the binary)."""
 import csv
 import json
@@ -11,12 +11,13 @@ import tempfile
 import unittest
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-sys.path.insert(0, os.path.join(ROOT, "harness"))
+sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "tests"))
 from bad_files import check_bad_files  # noqa: E402
-import sweep  # noqa: E402
+from harness.orchestration import results, sweep  # noqa: E402
 
-SWEEP = os.path.join(ROOT, "harness", "sweep.py")
+# The package's entry point, which runs from any directory.
+SWEEP = [os.path.join(ROOT, "harness", "orchestration"), "sweep"]
 
 
 def runs_of(doc):
@@ -108,6 +109,20 @@ class Expansion(unittest.TestCase):
     def test_no_axes_is_the_base_alone(self):
         self.assertEqual([r["name"] for r in runs_of({"base": "configs/circle.json"})], ["circle"])
 
+    def test_a_name_template_names_runs_by_the_bundles_names_which_set_nothing(self):
+        runs = runs_of({"base": "configs/circle.json", "name": "x-{task}-{s}-seed{seed}",
+                        "axes": {"s": [{"name": "fast", "solver.name": "agd"},
+                                       {"solver.name": "ddp"}],
+                                 "task": [{"name": "eight", "task.type": "figure_eight",
+                                           "base": "configs/panda.json"}]},
+                        "seeds": [3]})
+        self.assertEqual([r["name"] for r in runs], ["x-eight-fast-seed3", "x-eight-ddp-seed3"])
+        self.assertEqual(runs[0]["line"],
+                         "{mpcbench} run configs/panda.json --set solver.name=agd "
+                         "--set task.type=figure_eight --set plant.seed=3 "
+                         "--out {out}/x-eight-fast-seed3.json")
+        self.assertNotIn("name=", runs[1]["line"].replace("solver.name=", ""))
+
 
 class Studies(unittest.TestCase):
     def test_every_committed_sweep_file_expands(self):
@@ -117,7 +132,22 @@ class Studies(unittest.TestCase):
         self.assertEqual(counts, {"delay.json": 24, "friction.json": 16, "mismatch.json": 16,
                                   "noise.json": 16, "payload.json": 20, "tiny.json": 2,
                                   "frontier-solvers.json": 110, "frontier-reference.json": 3,
-                                  "frontier-rate.json": 20})
+                                  "frontier-rate.json": 20, "robots.json": 40})
+
+    def test_the_robots_sweep_is_the_robots_runs_reproduce_always_had(self):
+        runs = sweep.load(os.path.join(ROOT, "configs", "sweeps", "robots.json"))
+        names = [r["name"] for r in runs]
+        self.assertEqual(len(set(names)), 40)
+        self.assertIn("robots-panda-trajectory-ddp-equal", names)
+        self.assertIn("robots-ur5e-waypoints-agd", names)
+        line = runs[names.index("robots-panda-trajectory-ddp")]["line"]
+        for part in ("run configs/panda.json ", "--set task.type=trajectory",
+                     "--set task.file=trajectories/panda_eight.csv",
+                     "--set ocp.weights.ee_orientation=1", "--set solver.name=ddp",
+                     "--set solver.budget.iterations=2", "--set duration_s=6",
+                     "--set label=robots-tasks"):
+            self.assertIn(part, line)
+        self.assertNotIn("equal_compute", line)
 
 
 class BadFiles(unittest.TestCase):
@@ -162,6 +192,14 @@ class BadFiles(unittest.TestCase):
          "columns[0]: status is already a column"),
         ({"base": "configs/circle.json", "axes": {"a": [1]}, "columns": ["a"]},
          "columns[0]: a is already a column"),
+        ({"base": "configs/circle.json", "axes": {"a": [1]}, "name": "r-{b}"},
+         "name: {b} names no axis of the sweep"),
+        ({"base": "configs/circle.json", "axes": {"a": [1]}, "name": "r-{seed}"},
+         "name: {seed}: the sweep has no seeds"),
+        ({"base": "configs/circle.json", "axes": {"a": [1, 2]}, "name": "r"},
+         "axes: runs 0 and 1 would both be named r"),
+        ({"base": "configs/circle.json", "axes": {"a": [{"name": "x y", "b": 1}]}},
+         "axes.a[0].name: must be a name part"),
     ]
 
     def test_each_bad_file_is_one_line_naming_the_key_exit_two_and_writes_nothing(self):
@@ -178,7 +216,7 @@ class RealSweep(unittest.TestCase):
             json.dump({"base": "configs/circle.json", "set": ["duration_s=0.3"],
                        "axes": {"solver.name": ["agd", "ddp"]}}, f)
         out = os.path.join(tmp, "out")
-        command = [sys.executable, SWEEP, path, "--mpcbench", os.environ["MPCBENCH"], "--out", out]
+        command = [sys.executable, *SWEEP, path, "--mpcbench", os.environ["MPCBENCH"], "--out", out]
         first = subprocess.run(command, capture_output=True, text=True, cwd=tmp)
         self.assertEqual(first.returncode, 0, first.stderr + first.stdout)
         with open(os.path.join(out, "sweep.csv")) as f:
@@ -186,8 +224,8 @@ class RealSweep(unittest.TestCase):
         self.assertEqual([r["solver.name"] for r in rows], ["agd", "ddp"])
         self.assertEqual([r["status"] for r in rows], ["ok", "ok"])
         self.assertGreater(float(rows[0]["tracking_error_mm.rms"]), 0)
-        with open(os.path.join(out, "sweep.json")) as f:
-            table = json.load(f)
+        table = results.read(os.path.join(out, "sweep.json"), "sweep")
+        self.assertEqual((table["kind"], table["schema"]), ("sweep", 1))
         self.assertEqual(len(table["rows"]), 2)
         self.assertEqual(table["rows"][1]["run"], "name-ddp")
 
@@ -200,6 +238,18 @@ class RealSweep(unittest.TestCase):
         collect = subprocess.run(command + ["--collect-only"], capture_output=True, text=True)
         self.assertEqual(collect.returncode, 1)
         self.assertIn("1 of 2 runs have no up-to-date result: name-agd", collect.stderr)
+
+        # An up-to-date result of another kind is refused in one line naming it.
+        self.assertEqual(subprocess.run(command, capture_output=True, text=True).returncode, 0)
+        metrics = os.path.join(out, "runs", "name-ddp.json")
+        with open(metrics) as f:
+            doc = json.load(f)
+        with open(metrics, "w") as f:
+            json.dump(dict(doc, kind="soak"), f)
+        collect = subprocess.run(command + ["--collect-only"], capture_output=True, text=True)
+        self.assertEqual(collect.returncode, 1)
+        self.assertEqual(collect.stderr,
+                         f"sweep: {metrics}: kind: is \"soak\", expected \"run\"\n")
 
 
 if __name__ == "__main__":

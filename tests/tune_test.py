@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""Tests of harness/tune.py: the selection rule, the errors of bad tuning files, and a tiny
-tuning end to end, twice, with equal choices and numbers (MPCBENCH names the binary)."""
+"""Tests of harness/orchestration/tune.py: the selection rule, the errors of bad tuning files,
+and a tiny tuning end to end, twice, with equal choices and numbers (MPCBENCH names the
+binary)."""
 import json
 import os
 import shutil
@@ -10,12 +11,12 @@ import tempfile
 import unittest
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-sys.path.insert(0, os.path.join(ROOT, "harness"))
+sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "tests"))
 from bad_files import check_bad_files  # noqa: E402
-import tune  # noqa: E402
+from harness.orchestration import results, tune  # noqa: E402
 
-TUNE = os.path.join(ROOT, "harness", "tune.py")
+TUNE = [os.path.join(ROOT, "harness", "orchestration"), "tune"]
 TINY = {"base": "configs/circle.json",
         "set": ["duration_s=0.2", "solver.warmup_iterations=500", "plant.q_noise_std=0.0003",
                 "plant.v_noise_std=0.003"],
@@ -115,11 +116,10 @@ class TinyTuning(unittest.TestCase):
         with open(path, "w") as f:
             json.dump(TINY, f)
         out = os.path.join(tmp, name)
-        r = subprocess.run([sys.executable, TUNE, path, "--mpcbench", os.environ["MPCBENCH"],
+        r = subprocess.run([sys.executable, *TUNE, path, "--mpcbench", os.environ["MPCBENCH"],
                             "--out", out], capture_output=True, text=True, cwd=tmp)
         self.assertEqual(r.returncode, 0, r.stderr + r.stdout)
-        with open(os.path.join(out, "tuning.json")) as f:
-            result = json.load(f)
+        result = results.read(os.path.join(out, "tuning.json"), "tuning")
         with open(os.path.join(out, "tuned", "agd.json")) as f:
             return result, json.load(f)
 

@@ -28,9 +28,8 @@ import time
 import traceback
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(ROOT, "harness"))
-import gate  # noqa: E402  (harness/ is not a package)
-import sweep  # noqa: E402
+sys.path.insert(0, ROOT)
+from harness.orchestration import gate, sweep  # noqa: E402
 
 # Values that have broken loaders: other types, numbers past float's range,
 # bools where integers go, NUL bytes in paths.
@@ -45,7 +44,7 @@ class Slow(Exception):
 
 
 def load_gate(path):
-    """harness/gate.py's load_gate: a rejection is its exit 2 with one line."""
+    """harness/orchestration/gate.py's load_gate: a rejection is its exit 2 with one line."""
     err = io.StringIO()
     try:
         with contextlib.redirect_stderr(err):
@@ -59,7 +58,7 @@ def load_gate(path):
 
 
 def load_sweep(path):
-    """harness/sweep.py's load: a rejection is a one-line SweepError (main prints it)."""
+    """harness/orchestration/sweep.py's load: a rejection is a one-line SweepError."""
     try:
         sweep.load(path)
     except sweep.SweepError as e:

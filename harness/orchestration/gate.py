@@ -1,14 +1,15 @@
-#!/usr/bin/python3
 """Regression gate: short deterministic runs against committed thresholds.
 
-Usage: gate.py [--gate configs/gate.json] [--mpcbench build/mpcbench]
-               [--override SOLVER:key.path=value ...] [--update] [--margin M]
+Usage: python3 -m harness.orchestration.gate [--gate configs/gate.json]
+           [--mpcbench build/mpcbench] [--override SOLVER:key.path=value ...]
+           [--update] [--margin M]
 
 Runs every entry of the gate file (a config plus --set overrides, under an
 iteration budget so the metrics are deterministic), compares each listed
 metric with its threshold (a metric must be <= its threshold; "status" must
-be "ok"), times AGD against DDP per iteration in one `mpcbench solve`
-process (a ratio, never an absolute time), prints one table row per check
+be "ok"), times the speed check's two solvers (speed.solvers, e.g. AGD
+against DDP) per iteration in one `mpcbench solve` process (a ratio, never
+an absolute time), prints one table row per check
 and exits 1 naming every failure (2 on a bad gate file or argument).
 --override applies a --set to the runs of one solver (how the tests degrade
 it on purpose; not to the speed check). --update re-measures and rewrites
@@ -24,7 +25,9 @@ import subprocess
 import sys
 import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from . import results
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def fail(message, code=2):
@@ -45,14 +48,7 @@ def is_number(value):
 
 def lookup(metrics, path):
     """The number at a dotted path (list items by index), None if there is none."""
-    value = metrics
-    for part in path.split("."):
-        if isinstance(value, list) and part.isdigit() and int(part) < len(value):
-            value = value[int(part)]
-        elif isinstance(value, dict) and part in value:
-            value = value[part]
-        else:
-            return None
+    value = results.lookup(metrics, path)
     return value if is_number(value) else None
 
 
@@ -99,8 +95,12 @@ def load_gate(path):
     need(is_number(speed.get("iterations")) and isinstance(speed["iterations"], int)
          and speed["iterations"] > 0,
          "speed.iterations", "must be a positive integer")
-    need(is_number(speed.get("max_agd_over_ddp_iteration_time")),
-         "speed.max_agd_over_ddp_iteration_time", "must be a number")
+    pair = speed.get("solvers")
+    need(isinstance(pair, list) and len(pair) == 2 and all(isinstance(n, str) and n for n in pair)
+         and pair[0] != pair[1], "speed.solvers",
+         "must be two solver names [timed, against], e.g. [\"agd\", \"ddp\"]")
+    need(is_number(speed.get("max_iteration_time_ratio")),
+         "speed.max_iteration_time_ratio", "must be a number")
     return gate
 
 
@@ -127,26 +127,35 @@ def run_entry(entry, exe, overrides, workdir):
             args += ["--set", assignment]
     args += ["--set", f"solver.name={json.dumps(entry['solver'])}"]
     mpcbench(args, exe)
-    with open(out) as f:
-        return json.load(f)
+    return read_result(out, "run")
+
+
+def read_result(path, kind):
+    try:
+        return results.read(path, kind)
+    except results.ResultError as e:
+        fail(str(e), code=1)
 
 
 def speed_ratio(speed, exe, overrides, workdir):
-    """AGD's time per iteration over DDP's, both timed in one process."""
+    """The first solver's time per iteration over the second's, both timed in one process."""
     out = os.path.join(workdir, "speed.json")
-    args = ["solve", os.path.join(ROOT, "configs", "circle.json"), "--solvers", "agd,ddp",
+    args = ["solve", os.path.join(ROOT, "configs", "circle.json"),
+            "--solvers", ",".join(speed["solvers"]),
             "--set", f"solver.budget.iterations={speed['iterations']}",
             "--set", "solver.budget.mode=\"iterations\"", "--out", out]
     for solver, assignment in overrides:
         print(f"gate: note: {solver}:{assignment} is not applied to the speed check")
     mpcbench(args, exe)
-    with open(out) as f:
-        study = json.load(f)
-    per = {}
-    for name in ("agd", "ddp"):
+    study = read_result(out, "solve")["solvers"]
+    per = []
+    for name in speed["solvers"]:
         its = study[name]["iterations"]
-        per[name] = its[-1]["elapsed_us"] / len(its)
-    return per["agd"] / per["ddp"]
+        if not its:
+            fail(f"{out}: solvers.{name}.iterations: empty (the solve {study[name]['status']})",
+                 code=1)
+        per.append(its[-1]["elapsed_us"] / len(its))
+    return per[0] / per[1]
 
 
 def main():
@@ -190,11 +199,11 @@ def main():
         ratio = speed_ratio(speed, args.mpcbench, overrides, workdir)
         if args.update:
             # Timing ratios wander more than deterministic metrics on a shared
-            # machine: five margins, capped where AGD would lose its advantage.
-            speed["max_agd_over_ddp_iteration_time"] = min(
-                1.0, round_up(ratio * (1 + 5 * margin)))
-        limit = speed["max_agd_over_ddp_iteration_time"]
-        rows.append(("speed", "agd/ddp time per iteration", limit, round(ratio, 3), ratio <= limit))
+            # machine: five margins, capped where the first would lose its advantage.
+            speed["max_iteration_time_ratio"] = min(1.0, round_up(ratio * (1 + 5 * margin)))
+        limit = speed["max_iteration_time_ratio"]
+        rows.append(("speed", "/".join(speed["solvers"]) + " time per iteration", limit,
+                     round(ratio, 3), ratio <= limit))
 
     print(f"{'run':<18} {'metric':<34} {'threshold':>10} {'measured':>10}  verdict")
     for name, metric, threshold, value, ok in rows:

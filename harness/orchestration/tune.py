@@ -1,7 +1,6 @@
-#!/usr/bin/python3
 """Fair tuning: per solver a stated grid on the tuning scenario, a stated rule, held-out scenarios.
 
-Usage: tune.py FILE --mpcbench PATH --out DIR [--jobs N] [--update]
+Usage: python3 -m harness.orchestration.tune FILE --mpcbench PATH --out DIR [--jobs N] [--update]
 
 FILE is a tuning file (configs/tuning.json; configs/README.md, "Tuning"):
   {"base": "configs/circle.json", "set": ["duration_s=6", "plant.q_noise_std=0.0003"],
@@ -10,7 +9,7 @@ FILE is a tuning file (configs/tuning.json; configs/README.md, "Tuning"):
                       "grid": {"solver.params.alpha": [0.0005, 0.001], ...}}, ...},
    "held_out": {"set": [...], "seeds": [4],
                 "scenarios": {"omega-3": ["task.omega_rad_s=3"], ...}}}
-Each solver's grid is a sweep (harness/sweep.py: every combination of the
+Each solver's grid is a sweep (harness/orchestration/sweep.py: every combination of the
 grid, once per seed, as plant.seed) into DIR/grid/SOLVER/. The rule picks,
 among the grid points with no diverged run over the seeds, the one with the
 lowest mean running cost (running_cost.mean, averaged over the seeds); a tie
@@ -31,7 +30,7 @@ import os
 import re
 import sys
 
-import sweep
+from . import results, sweep
 
 ROOT = sweep.ROOT
 TUNED_DIR = os.path.join(ROOT, "configs", "tuned")
@@ -150,8 +149,7 @@ def held_out_sweep(doc, scenario, chosen):
 
 
 def table(out_dir):
-    with open(os.path.join(out_dir, "sweep.json")) as f:
-        return json.load(f)
+    return results.read(os.path.join(out_dir, "sweep.json"), "sweep")
 
 
 def outcome(row):
@@ -190,8 +188,8 @@ def nested(setting):
 
 
 def write_json(path, doc):
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    sweep.write_atomically(path, json.dumps(doc, indent=2) + "\n")
+    """A config (an input of mpcbench, so no kind): written whole."""
+    results.write_text(path, json.dumps(doc, indent=2) + "\n")
 
 
 def committed(name, config):
@@ -232,12 +230,12 @@ def tune(doc, source, mpcbench, out, jobs, update):
             tuned = len(row["setting"]) > len(default_setting(doc, row["solver"]))
             rows.append({"solver": row["solver"], "setting": "tuned" if tuned else "default",
                          **outcome(row)})
-    write_json(os.path.join(out, "tuning.json"),
-               {"file": source, "rule": RULE, "base": doc["base"], "set": doc.get("set", []),
-                "seeds": doc["seeds"], "held_out_set": doc["held_out"].get("set", []),
-                "held_out_seeds": doc["held_out"]["seeds"],
-                "held_out_scenarios": doc["held_out"]["scenarios"],
-                "solvers": solvers, "held_out": held_out})
+    results.write(os.path.join(out, "tuning.json"),
+                  {"file": source, "rule": RULE, "base": doc["base"], "set": doc.get("set", []),
+                   "seeds": doc["seeds"], "held_out_set": doc["held_out"].get("set", []),
+                   "held_out_seeds": doc["held_out"]["seeds"],
+                   "held_out_scenarios": doc["held_out"]["scenarios"],
+                   "solvers": solvers, "held_out": held_out}, "tuning")
     print(f"tune: wrote {os.path.join(out, 'tuning.json')}")
 
 

@@ -1,7 +1,6 @@
-#!/usr/bin/python3
 """Compare two Google Benchmark JSON files (before and after a change).
 
-Usage: bench_compare.py OLD.json NEW.json [--threshold 0.1]
+Usage: python3 -m harness.orchestration.bench_compare OLD.json NEW.json [--threshold 0.1]
 
 For every benchmark present in both files prints the old and the new time,
 the ratio new/old, and flags a ratio above 1 + threshold as SLOWER and one
@@ -14,7 +13,8 @@ that reports an error in NEW (e.g. its solve now diverges) is LOST.
 
 Exit status: 0 when nothing is slower beyond the threshold, 1 when something
 is (or is LOST), so a script can gate on it; 2 on a missing or invalid file
-or argument.
+or argument. (Google Benchmark's own format: no kind or schema field, checked
+by its `benchmarks` list.)
 """
 import argparse
 import json

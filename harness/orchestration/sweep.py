@@ -1,14 +1,16 @@
-#!/usr/bin/python3
 """Sweeps: one base config run over axes of --set values, collected into one table.
 
-Usage: sweep.py FILE --mpcbench PATH --out DIR [--jobs N] [--jobs-only | --collect-only]
+Usage: python3 -m harness.orchestration.sweep FILE --mpcbench PATH --out DIR [--jobs N]
+                                              [--jobs-only | --collect-only]
 
 FILE is a sweep (configs/README.md, "Sweeps"):
   {"base": "configs/circle.json", "set": ["solver.budget.iterations=8"],
    "axes": {"plant.payload_kg": [0, 1, 2], "solver.name": ["agd", "ddp"]},
    "mode": "grid", "seeds": [1, 2]}
 (an axis of objects sets several keys together: "solver": [{"solver.name": "agd", ...}, ...];
-the key "base" in an axis value names the run's config file instead of the sweep's base).
+the key "base" in an axis value names the run's config file instead of the sweep's base,
+the key "name" the value's part of the run names; "name": "robots-{robot}-{solver}" at the top
+names each run by its axes' parts, as configs/sweeps/robots.json does).
 Each run is one job line in the format of configs/reproduce.jobs, written to
 DIR/jobs.txt, run from the repository root through harness/run_job.sh with
 GNU parallel on the local cores (results in DIR/runs/, a job that is up to
@@ -37,9 +39,14 @@ import shlex
 import subprocess
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from . import results
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SEED_KEY = "plant.seed"
 BASE_KEY = "base"  # in an axis value: the run's config file
+NAME_KEY = "name"  # in a bundle axis value: its part of the run names
+NAME_PART = re.compile(r"^[A-Za-z0-9.+_-]+$")
+PLACEHOLDER = re.compile(r"\{([^{}]*)\}")
 KEY_PATH = re.compile(r"^[A-Za-z0-9_]+(\.[A-Za-z0-9_]+)*$")
 # The headline metrics of a row: (column, path in the metrics file).
 METRICS = [("status", "status"),
@@ -111,7 +118,7 @@ def check(doc):
     """The sweep, checked whole; raises SweepError naming the first bad key."""
     need(isinstance(doc, dict), "the document", "must be a JSON object")
     for key in doc:
-        need(key in ("base", "set", "axes", "mode", "seeds", "cut", "columns"), key,
+        need(key in ("base", "set", "axes", "mode", "seeds", "cut", "columns", "name"), key,
              "unknown key")
     base = doc.get("base")
     check_base(base, "base")
@@ -139,6 +146,10 @@ def check(doc):
                      f"must be a non-empty object of key path to value, as axes.{key}[0]")
                 for k, x in v.items():
                     need(KEY_PATH.match(k), f"axes.{key}[{i}].{k}", "must be a key path (a.b.c)")
+                    if k == NAME_KEY:
+                        need(isinstance(x, str) and NAME_PART.match(x), f"axes.{key}[{i}].{k}",
+                             "must be a name part of letters, digits and . + _ -")
+                        continue
                     check_value(x, f"axes.{key}[{i}].{k}", k == BASE_KEY)
                     need(k not in set_keys, f"axes.{key}[{i}].{k}",
                          f"is also given in set[{set_keys.get(k)}]")
@@ -166,8 +177,18 @@ def check(doc):
              f"must be a metric's key path (got {json.dumps(c)})")
         need(c not in taken, f"columns[{i}]", f"{c} is already a column of the table")
         taken.add(c)
+    name = doc.get("name")
+    if name is not None:
+        need(isinstance(name, str) and name, "name",
+             "must be a run name template, e.g. \"robots-{robot}-{solver}\"")
+        for placeholder in PLACEHOLDER.findall(name):
+            need(placeholder in axes or (placeholder == "seed" and seeds is not None), "name",
+                 "{seed}: the sweep has no seeds" if placeholder == "seed" else
+                 f"{{{placeholder}}} names no axis of the sweep")
+        need(NAME_PART.match(PLACEHOLDER.sub("x", name)), "name",
+             "must be letters, digits, . + _ - and {axis} placeholders")
     return {"base": base, "set": sets, "axes": axes, "mode": mode, "seeds": seeds, "cut": cut,
-            "columns": columns}
+            "columns": columns, "name": name}
 
 
 def set_text(value):
@@ -181,8 +202,11 @@ def set_text(value):
 
 
 def name_part(value, key=None):
-    """A value in a run's name: a bundle by its values joined with "-", a base by its stem."""
+    """A value in a run's name: a bundle by its "name", else its values joined with "-";
+    a base by its stem."""
     if isinstance(value, dict):
+        if NAME_KEY in value:
+            return value[NAME_KEY]
         return "-".join(name_part(v, k) for k, v in value.items())
     if key == BASE_KEY:
         value = os.path.splitext(os.path.basename(value))[0]
@@ -190,8 +214,10 @@ def name_part(value, key=None):
 
 
 def assignments(key, value):
-    """The (key, value) pairs of an axis value: one, or a bundle's each."""
-    return list(value.items()) if isinstance(value, dict) else [(key, value)]
+    """The (key, value) pairs of an axis value: one, or a bundle's each (its name aside)."""
+    if isinstance(value, dict):
+        return [(k, v) for k, v in value.items() if k != NAME_KEY]
+    return [(key, value)]
 
 
 def expand(sweep):
@@ -220,7 +246,12 @@ def expand(sweep):
         if seed is not None:
             values[SEED_KEY] = seed
             parts.append(f"seed-{seed}")
-        name = "_".join(parts) or stem
+        if sweep.get("name"):
+            part = {k: name_part(v, k) for k, v in zip(keys, combo)}
+            part["seed"] = str(seed)
+            name = PLACEHOLDER.sub(lambda m: part[m.group(1)], sweep["name"])
+        else:
+            name = "_".join(parts) or stem
         need(name not in names, "axes",
              f"runs {names.get(name)} and {len(runs)} would both be named {name}")
         names[name] = len(runs)
@@ -234,7 +265,7 @@ def expand(sweep):
 
 
 def read(path):
-    """The sweep file's document; raises SweepError (the message names the file)."""
+    """The sweep file's document (an input, not a result: no kind); raises SweepError."""
     try:
         with open(path) as f:
             return json.load(f)
@@ -271,20 +302,7 @@ def exceeds(metrics, cut):
             and value > cut["above"])
 
 
-def lookup(metrics, path):
-    value = metrics
-    for part in path.split("."):
-        if not isinstance(value, dict) or part not in value:
-            return None
-        value = value[part]
-    return value
-
-
-def write_atomically(path, text):
-    tmp = f"{path}.tmp.{os.getpid()}"
-    with open(tmp, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
+lookup = results.lookup
 
 
 def result(run, runs_dir, mpcbench):
@@ -292,7 +310,8 @@ def result(run, runs_dir, mpcbench):
 
     A result counts only beside its stamp (harness/run_job.sh writes it, whole,
     after the job succeeded) for this very command: a job killed midway, or
-    one of an earlier sweep under the same name, has none.
+    one of an earlier sweep under the same name, has none. An up-to-date file
+    that is not a run's metrics raises results.ResultError.
     """
     out = os.path.join(runs_dir, run["name"] + ".json")
     stamp = os.path.join(runs_dir, run["name"] + ".stamp")
@@ -301,10 +320,11 @@ def result(run, runs_dir, mpcbench):
         with open(stamp) as f:
             if f.readline().rstrip("\n") != command:
                 return None
-        with open(out) as f:
-            return json.load(f)
-    except (OSError, ValueError):
+        if not os.path.isfile(out):
+            return None
+    except OSError:
         return None
+    return results.read(out, "run")
 
 
 def collect(sweep, runs, runs_dir, mpcbench, out_dir, source, load_average):
@@ -340,10 +360,10 @@ def collect(sweep, runs, runs_dir, mpcbench, out_dir, source, load_average):
         writer.writerow(["" if row[c] is None else
                          json.dumps(row[c]) if isinstance(row[c], (list, dict, bool)) else row[c]
                          for c in columns])
-    write_atomically(os.path.join(out_dir, "sweep.csv"), text.getvalue())
-    write_atomically(os.path.join(out_dir, "sweep.json"),
-                     json.dumps({"sweep": source, "cut": sweep["cut"], "columns": columns,
-                                 "load_average": load_average, "rows": rows}, indent=2) + "\n")
+    results.write_text(os.path.join(out_dir, "sweep.csv"), text.getvalue())
+    results.write(os.path.join(out_dir, "sweep.json"),
+                  {"sweep": source, "cut": sweep["cut"], "columns": columns,
+                   "load_average": load_average, "rows": rows}, "sweep")
     print(f"sweep: {len(rows)} runs collected into {os.path.join(out_dir, 'sweep.csv')}")
 
 
@@ -387,7 +407,7 @@ def run_lines(sweep, runs, runs_dir, mpcbench, jobs):
 
 def run_sweep(sweep, runs, source, mpcbench, out, jobs, jobs_only=False, collect_only=False):
     """Runs and collects a checked sweep into OUT (exit 1 on a failed job or a missing
-    result). harness/tune.py builds its sweeps as documents and runs them here."""
+    result, naming it). tune builds its sweeps as documents and runs them here."""
     mpcbench, out_dir = os.path.realpath(mpcbench), os.path.realpath(out)
     runs_dir = os.path.join(out_dir, "runs")
     # The load around the runs: timing metrics depend on it (a rerun that skips
@@ -395,17 +415,21 @@ def run_sweep(sweep, runs, source, mpcbench, out, jobs, jobs_only=False, collect
     load_start = os.getloadavg()
     if not collect_only:
         os.makedirs(runs_dir, exist_ok=True)
-        write_atomically(os.path.join(out_dir, "jobs.txt"),
-                         "".join(r["line"] + "\n" for r in runs))
+        results.write_text(os.path.join(out_dir, "jobs.txt"),
+                           "".join(r["line"] + "\n" for r in runs))
         print(f"sweep: {len(runs)} runs -> {os.path.join(out_dir, 'jobs.txt')}")
         if jobs_only:
             return
-        if not run_lines(sweep, runs, runs_dir, mpcbench, jobs):
+    try:
+        if not collect_only and not run_lines(sweep, runs, runs_dir, mpcbench, jobs):
             print("sweep: a job failed (named above); no table written", file=sys.stderr)
             sys.exit(1)
-    load_average = {"start": list(load_start), "end": list(os.getloadavg()),
-                    "cores": os.cpu_count()}
-    collect(sweep, runs, runs_dir, mpcbench, out_dir, source, load_average)
+        load_average = {"start": list(load_start), "end": list(os.getloadavg()),
+                        "cores": os.cpu_count()}
+        collect(sweep, runs, runs_dir, mpcbench, out_dir, source, load_average)
+    except results.ResultError as e:
+        print(f"sweep: {e}", file=sys.stderr)
+        sys.exit(1)
 
 
 def runner_parser(doc, what):
