@@ -1,6 +1,7 @@
 """What every figure script shares: reading result files with clear errors, and saving."""
 import argparse
 import gzip
+import hashlib
 import json
 import os
 import re
@@ -11,27 +12,53 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-SOLVER_COLORS = {"agd": "tab:orange", "gd": "tab:green", "nesterov": "tab:purple",
-                 "ddp": "tab:blue", "ipopt": "black",
-                 # the constrained solvers, apart from each other in one figure
-                 "agd-al": "tab:red", "ddp-al": "tab:cyan", "ddp-box": "tab:brown"}
-# The order of the paper's solvers in tables and legends; any other solver a
-# result file holds follows them, by name.
-SOLVER_ORDER = ["agd", "gd", "nesterov", "ddp", "ipopt"]
-OTHER_COLORS = ["tab:red", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
+# The result files' reader (kind, schema) is the orchestration package's.
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from harness.orchestration import results  # noqa: E402
+
+# Solver names come from the result files, so their colours come from the
+# names: each name's place in the palette is a hash of it (the same in every
+# figure), moved on to the next free colour when another solver of the same
+# figure has it; the reference (its role) is drawn black.
+PALETTE = ["tab:orange", "tab:blue", "tab:green", "tab:purple", "tab:red", "tab:cyan",
+           "tab:brown", "tab:pink", "tab:olive", "tab:gray"]
+# The two solvers the paper compares: REPORT.md's claims and fidelity tables are
+# about them (the paper's subject, not a list of the registry's solvers; every
+# other solver, and the reference by its roles, comes from the result files).
+PAPER_SOLVERS = ("agd", "ddp")
 
 
 def solver_order(names):
-    """The names (from result files) in SOLVER_ORDER, then the rest sorted."""
-    names = set(names)
-    return [s for s in SOLVER_ORDER if s in names] + sorted(names - set(SOLVER_ORDER))
+    """The solver names (from result files) sorted, each once."""
+    return sorted(set(names))
+
+
+def _hashed(name):
+    return int(hashlib.sha1(name.encode()).hexdigest(), 16) % len(PALETTE)
+
+
+def solver_colors(names):
+    """{name: colour} for the solvers of one figure: by hash, no two alike (up to ten)."""
+    colors, taken = {}, set()
+    for name in solver_order(names):
+        i = _hashed(name)
+        for step in range(len(PALETTE)):
+            if (i + step) % len(PALETTE) not in taken:
+                i = (i + step) % len(PALETTE)
+                break
+        taken.add(i)
+        colors[name] = PALETTE[i]
+    return colors
 
 
 def solver_color(name):
-    """A solver's colour: the paper's solvers fixed, others from a spare palette by name."""
-    if name in SOLVER_COLORS:
-        return SOLVER_COLORS[name]
-    return OTHER_COLORS[sum(map(ord, name)) % len(OTHER_COLORS)]
+    """A solver's colour on its own: its hashed palette entry."""
+    return PALETTE[_hashed(name)]
+
+
+def is_reference(m):
+    """Whether a run's (or a solve study entry's) solver is the reference, by its roles."""
+    return "reference" in m.get("solver_roles", m.get("roles", []))
 
 
 def solver_params(m):
@@ -53,7 +80,12 @@ def solver_label(m):
 
 def study_solvers(study):
     """The solvers of a `mpcbench solve` study, in solver_order."""
-    return solver_order(k for k, v in study.items() if isinstance(v, dict) and "iterations" in v)
+    return solver_order(study["solvers"])
+
+
+def study_reference(study):
+    """The name of a solve study's reference solver (its roles), or None."""
+    return next((n for n, s in study["solvers"].items() if "reference" in s["roles"]), None)
 
 
 def fail(message):
@@ -62,7 +94,7 @@ def fail(message):
 
 
 def read_json(path):
-    """A JSON file, or a gzipped one (FILE.json.gz, as in results/reference/)."""
+    """A JSON file that is not one of mpcbench's results (a Google Benchmark file)."""
     try:
         with (gzip.open(path, "rt") if path.endswith(".gz") else open(path)) as f:
             return json.load(f)
@@ -70,6 +102,22 @@ def read_json(path):
         fail(f"{path}: cannot be read ({e.strerror or e})")
     except json.JSONDecodeError as e:
         fail(f"{path}: not valid JSON ({e})")
+
+
+def read_result(path, kind):
+    """A result file of kind (run, solve, soak, sweep, tuning; FILE.json.gz too), or exit 2
+    with one line naming the file and the key."""
+    try:
+        return results.read(path, kind)
+    except results.ResultError as e:
+        fail(str(e))
+
+
+def roles_beside(csv_path):
+    """The solver roles of the run whose time series is csv_path (its metrics file beside
+    it, RUN.json), [] when there is none."""
+    metrics = os.path.splitext(csv_path)[0] + ".json"
+    return read_result(metrics, "run")["solver_roles"] if os.path.isfile(metrics) else []
 
 
 def study_parser(doc):

@@ -13,7 +13,7 @@ the motor's ctrlrange, wider than the scenario's limits).
 import argparse
 import os
 
-from common import fail, plt, read_csv, read_json, save, solver_color, solver_label
+from common import fail, is_reference, plt, read_csv, read_result, save, solver_color, solver_label
 
 LABEL = "torque-limited"
 
@@ -33,7 +33,7 @@ def _limits(m):
 
 def _budget(m):
     b = m["budget"]
-    if m["solver"] == "ipopt":
+    if is_reference(m):
         return f"to tol {b['tolerance']:g}"
     if b["mode"] == "equal_compute":
         return f"equal compute ({b['iterations']} it)"
@@ -94,21 +94,21 @@ def main():
     parser.add_argument("runs", nargs="+", help="RUN.json")
     parser.add_argument("--out", required=True)
     args = parser.parse_args()
-    runs = {os.path.basename(p).split(".json")[0]: read_json(p) for p in args.runs}
+    runs = {os.path.basename(p).split(".json")[0]: read_result(p, "run") for p in args.runs}
     rows = torque_runs(runs)
     if not rows:
         fail(f"no run labelled {LABEL} among {', '.join(args.runs)}")
     limits = _limits(rows[0][1])
     if limits is None:
         fail(f"{rows[0][0]}: constraints.torque is not enabled")
-    paths = {name: os.path.join(os.path.dirname(p), read_json(p)["time_series"])
+    paths = {name: os.path.join(os.path.dirname(p), runs[name]["time_series"])
              for p in args.runs for name in [os.path.basename(p).split(".json")[0]]}
     series = [(name, m, read_csv(paths[name])) for name, m in rows]
     joint = constrained_joint([ts for _, _, ts in series], limits)
 
     fig, ax = plt.subplots(figsize=(10, 4.5))
     for name, m, ts in series:
-        style = (dict(lw=4, alpha=0.3, color="black", zorder=1) if m["solver"] == "ipopt"
+        style = (dict(lw=4, alpha=0.3, color="black", zorder=1) if is_reference(m)
                  else dict(lw=0.9, color=solver_color(solver_label(m)), zorder=2))
         if m["budget"]["mode"] == "equal_compute":
             style["ls"] = "--"

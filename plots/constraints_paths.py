@@ -14,21 +14,21 @@ import argparse
 import math
 import os
 
-from common import (fail, plt, read_csv, read_json, save, solver_color, solver_label, solver_order,
-                    solver_params)
+from common import (fail, is_reference, plt, read_csv, read_result, save, solver_color,
+                    solver_label, solver_order, solver_params)
 
 
 def label(m):
     b = m["budget"]
-    if m["solver"] == "ipopt":
-        return "ipopt (converged every cycle)"
+    if is_reference(m):
+        return f"{m['solver']} (converged every cycle)"
     if b["mode"] == "equal_compute":
         return f"{solver_label(m)} (equal compute, {b['iterations']} it)"
     return f"{solver_label(m)} ({b['iterations']} it)"
 
 
 def style(m):
-    if m["solver"] == "ipopt":
+    if is_reference(m):
         return dict(lw=4, alpha=0.3, color="black", zorder=1)
     dashed = m["budget"]["mode"] == "equal_compute"
     dotted = solver_params(m).get("reset_multipliers", False)
@@ -39,9 +39,7 @@ def style(m):
 def load(paths):
     runs = []
     for path in paths:
-        m = read_json(path)
-        if "solver" not in m or "tracking_error_mm" not in m:
-            fail(f"{path}: not a metrics file of `mpcbench run`")
+        m = read_result(path, "run")
         if "constraints" not in m:
             continue
         csv = os.path.join(os.path.dirname(path), m["time_series"])

@@ -7,7 +7,12 @@ Values come from the result files (the resolved config every metrics file
 records); sources are the three of configs/paper-setup.md.
 """
 
+from common import PAPER_SOLVERS
+
 PAPER, AUTHORS, SUITE = "paper", "authors' code", "suite"
+
+WEIGHTS = object()  # PARAMETERS' place for the OCP's weights (_weight_rows)
+
 
 # (what, how to read it from a metrics file, source); a reader returns a value or None.
 def _cfg(*path):
@@ -29,18 +34,7 @@ PARAMETERS = [
     ("horizon N", _cfg("ocp", "horizon"), AUTHORS),
     ("OCP dt (s)", _cfg("ocp", "dt_s"), AUTHORS),
     ("integrator of the OCP", lambda m: "semi-implicit Euler", AUTHORS),
-    ("tracking weight, running, from the start", _cfg("ocp", "weights", "ee_tracking"), AUTHORS),
-    ("tracking weight, terminal, from the start",
-     _cfg("ocp", "weights", "ee_tracking_terminal"), AUTHORS),
-    ("tracking weight, running, before the start", _cfg("ocp", "weights", "ee_reaching"), AUTHORS),
-    ("tracking weight, terminal, before the start (10 dt)",
-     _cfg("ocp", "weights", "ee_reaching_terminal"), AUTHORS),
-    ("state regularisation weight, running", _cfg("ocp", "weights", "state_reg"), AUTHORS),
-    ("state regularisation weight, terminal (0.01 dt)",
-     _cfg("ocp", "weights", "state_reg_terminal"), AUTHORS),
-    ("state weights s", _cfg("ocp", "weights", "state_w"), AUTHORS),
-    ("torque regularisation weight (around g(q))", _cfg("ocp", "weights", "torque_reg"), AUTHORS),
-    ("torque weights", _cfg("ocp", "weights", "torque_w"), AUTHORS),
+    WEIGHTS,  # a row per key of the run's ocp.weights, whatever terms it has
     ("q0 (rad), also the regularisation reference", _cfg("initial_q"), AUTHORS),
     ("circle start p_des (m)", _cfg("task", "center_m"), AUTHORS),
     ("circle radius (m)", _cfg("task", "radius_m"), AUTHORS),
@@ -116,20 +110,21 @@ def _pushes(m):
 def _headline(runs, label):
     """{metric: text} of one OCP variant, from its four paper-budget runs."""
     out = {}
-    circle = {s: _run(runs, "circle", s, label) for s in ("agd", "ddp")}
-    dist = {s: _run(runs, "disturbance", s, label) for s in ("agd", "ddp")}
-    for s in ("agd", "ddp"):
+    agd, ddp = PAPER_SOLVERS
+    circle = {s: _run(runs, "circle", s, label) for s in PAPER_SOLVERS}
+    dist = {s: _run(runs, "disturbance", s, label) for s in PAPER_SOLVERS}
+    for s in PAPER_SOLVERS:
         m = circle[s]
         out[f"tracking rms, circle, {s} (mm)"] = (
             None if m is None else f"{m['tracking_error_mm']['rms']:.4g}")
         out[f"running cost mean, circle, {s}"] = (
             None if m is None else f"{m['running_cost']['mean']:.4g}")
-    if circle["agd"] and circle["ddp"]:
-        a, d = _per_iteration_us(circle["agd"]), _per_iteration_us(circle["ddp"])
+    if circle[agd] and circle[ddp]:
+        a, d = _per_iteration_us(circle[agd]), _per_iteration_us(circle[ddp])
         out["time per iteration AGD / DDP, circle"] = f"{a / d:.3f} ({a:.3g} / {d:.3g} us)"
     else:
         out["time per iteration AGD / DDP, circle"] = None
-    for s in ("agd", "ddp"):
+    for s in PAPER_SOLVERS:
         m = dist[s]
         out[f"tracking rms with pushes, {s} (mm)"] = (
             None if m is None else f"{m['tracking_error_mm']['rms']:.4g}")
@@ -137,15 +132,23 @@ def _headline(runs, label):
     return out
 
 
+def _weight_rows(m):
+    """(what, reader, source) of each OCP weight the run's resolved config holds."""
+    weights = m["config"].get("ocp", {}).get("weights", {})
+    return [(f"OCP weight `{key}`", _cfg("ocp", "weights", key), AUTHORS) for key in weights]
+
+
 def section(runs):
     """The fidelity section as blocks of REPORT.md (paragraphs and tables), or []
     when the main circle AGD run is missing."""
-    main = _run(runs, "circle", "agd", "")
+    main = _run(runs, "circle", PAPER_SOLVERS[0], "")
     if main is None:
         return []
     rows = ["| parameter | value | source |", "|---|---|---|"]
-    rows += [f"| {what} | {_show(read(main))} | {source} |" for what, read, source in PARAMETERS]
-    ddp = _run(runs, "circle", "ddp", "")
+    rows += [f"| {what} | {_show(read(main))} | {source} |"
+             for row in PARAMETERS for what, read, source in
+             (_weight_rows(main) if row is WEIGHTS else [row])]
+    ddp = _run(runs, "circle", PAPER_SOLVERS[1], "")
     if ddp is not None:
         rows.append(f"| DDP iterations per cycle | {ddp['budget']['iterations']} | {PAPER} |")
     blocks = ["## Fidelity to the authors' setup",
@@ -153,7 +156,7 @@ def section(runs):
               "value and its source (configs/paper-setup.md: the paper's text, the authors' code, "
               "or this suite's own choice where they give none).",
               "\n".join(rows)]
-    if _run(runs, "circle", "agd", "suite-v1") is not None:
+    if _run(runs, "circle", PAPER_SOLVERS[0], "suite-v1") is not None:
         new_h, old_h = _headline(runs, ""), _headline(runs, "suite-v1")
         rows = ["| metric | suite-v1 (before) | authors' OCP (now) |", "|---|---|---|"]
         rows += [f"| {key} | {_show(old_h.get(key))} | {_show(value)} |"
@@ -165,7 +168,7 @@ def section(runs):
                    "start, each node in the phase of its own time, the terminal target at t + N dt, "
                    "terminal state weight 0.01) and under the authors' OCP (the default).",
                    "\n".join(rows)]
-    eps0 = _run(runs, "circle", "agd", "adam-eps0")
+    eps0 = _run(runs, "circle", PAPER_SOLVERS[0], "adam-eps0")
     if eps0 is not None:
         rows = ["| adam_eps | tracking rms mm | running cost mean | warm-up cost | status |",
                 "|---|---|---|---|---|"]

@@ -6,7 +6,7 @@ Usage: frontier.py FRONTIER_DIR --out FIGURES_DIR
 Reads the collected tables in FRONTIER_DIR only: solvers/sweep.json (the
 iterations sweep, configs/sweeps/frontier-solvers.json), reference/sweep.json
 (Ipopt converged every cycle, frontier-reference.json), rate/sweep.json (the
-control rates, frontier-rate.json) and tune/tuning.json (harness/tune.py).
+control rates, frontier-rate.json) and tune/tuning.json (harness/orchestration/tune.py).
 Draws FIGURES_DIR/frontier_SCENARIO.png (tracking rms and running cost over
 Ipopt's against the median compute per cycle, a curve per solver, diverged
 runs marked) and FIGURES_DIR/frontier_rate.png, and writes
@@ -15,7 +15,7 @@ FRONTIER_DIR/FRONTIER.md, the text report.py puts into REPORT.md (section()).
 import json
 import os
 
-from common import fail, plt, read_json, save, solver_color, solver_order, study_parser
+from common import fail, plt, read_result, save, solver_colors, solver_order, study_parser
 
 CYCLE_US = 1000  # the 1 kHz cycle the frontier's iteration counts are cut at
 LEVELS_US = [25, 50, 100, 200, 500, 1000, 5000]  # "at X us per cycle, which solver is best"
@@ -25,14 +25,12 @@ NEAR = 0.01  # "reaches Ipopt's cost": within 1 %
 
 
 def table(directory, name):
-    """A collected sweep table (harness/sweep.py), or None when the study was not run."""
+    """A collected sweep table (harness/orchestration/sweep.py), or None when the study was
+    not run."""
     path = os.path.join(directory, name, "sweep.json")
     if not os.path.exists(path):
         return None
-    doc = read_json(path)
-    if not isinstance(doc, dict) or "rows" not in doc or "columns" not in doc:
-        fail(f"{path}: not a collected sweep table (no rows or columns)")
-    return doc
+    return read_result(path, "sweep")
 
 
 def need_columns(doc, name, columns):
@@ -96,9 +94,10 @@ def draw_frontier(scenarios, outdir):
         for ax, key, label in ((axes[0], "rms_ratio", "tracking rms / Ipopt converged"),
                                (axes[1], "cost_ratio", "running cost / Ipopt converged")):
             top = max([p[key] for ps in curves.values() for p in ps if p[key]] + [2.0])
+            colors = solver_colors(curves)
             for solver in solver_order(curves):
                 points = measured(curves[solver])
-                color = solver_color(solver)
+                color = colors[solver]
                 ok = [p for p in points if p["status"] == "ok" and p[key] is not None]
                 ax.plot([p["p50"] for p in ok], [p[key] for p in ok], "-o", ms=4, color=color,
                         label=solver)
@@ -211,7 +210,7 @@ def outcome_text(m):
 
 def tuning_blocks(doc):
     sets = ", ".join(f"`{s}`" for s in doc["set"])
-    blocks = ["### Fair tuning (`harness/tune.py configs/tuning.json`)",
+    blocks = ["### Fair tuning (`python3 harness/orchestration tune configs/tuning.json`)",
               f"Tuning scenario: `{doc['base']}` with {sets}, seeds {doc['seeds']} "
               f"(plant.seed). Rule: {doc['rule']}. Chosen settings in "
               "`configs/tuned/SOLVER.json` (the frontier and the rate study run them)."]
@@ -283,9 +282,10 @@ def rates(doc, refs):
 
 def draw_rates(solvers, outdir):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    colors = solver_colors(solvers)
     for solver in solver_order(solvers):
         points = [p for p in solvers[solver] if p["status"] != "cut"]
-        color = solver_color(solver)
+        color = colors[solver]
         axes[0].plot([p["khz"] for p in points], [max(100 * (p["misses"] or 0), 1e-4)
                                                   for p in points], "-o", color=color,
                      label=solver)
@@ -384,7 +384,7 @@ def section(directory, figures=None, prefix="figures"):
         for scenario in scenarios:
             blocks += figure_link(f"frontier_{scenario}", f"frontier: {scenario}")
     if os.path.exists(tuning):
-        blocks += tuning_blocks(read_json(tuning))
+        blocks += tuning_blocks(read_result(tuning, "tuning"))
     if rate_doc:
         solvers, ref = rates(rate_doc, refs)
         blocks += rate_blocks(solvers, ref, rate_doc)

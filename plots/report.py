@@ -23,8 +23,8 @@ import fidelity
 import frontier
 import robots_tasks
 import robustness
-from common import (fail, read_csv, read_json, solver_label, solver_order, solver_params,
-                    study_solvers)
+from common import (PAPER_SOLVERS, fail, is_reference, read_csv, read_json, read_result, results,
+                    solver_label, solver_order, solver_params, study_reference, study_solvers)
 
 # The paper's claims and the reference measurements of configs/paper-setup.md.
 PAPER = {
@@ -68,43 +68,51 @@ BENCH_FIGURES = [
 ]
 
 
-def load(outdir):
-    """({name: metrics}, {name: solve study}) from OUTDIR/runs."""
+def load(outdir, skip_unreadable=False):
+    """({name: metrics}, {name: solve study}) from OUTDIR/runs. With skip_unreadable (the
+    reference's files, which may be of an older schema) a file that is not a run or a solve
+    study of this schema is a note and left out; else it is the one-line error."""
     runs, studies = {}, {}
     paths = sorted(glob.glob(os.path.join(outdir, "runs", "*.json")) +
                    glob.glob(os.path.join(outdir, "runs", "*.json.gz")))
     for path in paths:
         name = os.path.basename(path).split(".json")[0]
-        doc = read_json(path)
-        if "t0_s" in doc:
-            studies[name] = doc
-        elif "tracking_error_mm" in doc:
-            runs[name] = doc
+        if skip_unreadable:
+            try:
+                doc = results.read(path, ("run", "solve"))
+            except results.ResultError as e:
+                print(f"report: note: {e}; not compared (regenerate the reference)")
+                continue
         else:
-            fail(f"{path}: neither a metrics file nor a solve study")
+            doc = read_result(path, ("run", "solve"))
+        (studies if doc["kind"] == "solve" else runs)[name] = doc
     if not runs:
         fail(f"{outdir}/runs: no result files (run harness/reproduce.sh first)")
     return runs, studies
 
 
 def kind(m):
-    """'paper', 'equal' or 'reference' (Ipopt solved to convergence)."""
-    if m["solver"] == "ipopt":
+    """'paper', 'equal' or 'reference' (the reference solver, by its roles: Ipopt solved to
+    convergence)."""
+    if is_reference(m):
         return "reference"
     return "equal" if m["budget"]["mode"] == "equal_compute" else "paper"
 
 
 def find(runs, scenario, solver, which):
     for m in runs.values():
-        if m["scenario"] == scenario and m["solver"] == solver and kind(m) == which:
+        if (m["scenario"] == scenario and (solver is None or m["solver"] == solver)
+                and kind(m) == which):
             return m
-    fail(f"no {which} run of {solver} on {scenario} in the results")
+    fail(f"no {which} run of {solver or 'any solver'} on {scenario} in the results")
 
 
 def study_by_horizon(studies):
     by = {}
     for name, study in studies.items():
-        missing = [s for s in ("agd", "ddp", "ipopt") if s not in study]
+        missing = [s for s in PAPER_SOLVERS if s not in study["solvers"]]
+        if study_reference(study) is None:
+            missing.append("reference solver (no solver's roles say \"reference\")")
         if missing:
             fail(f"{name}: the solve study has no {', '.join(missing)}")
         by[study["config"]["ocp"]["horizon"]] = study
@@ -139,13 +147,13 @@ def status_text(m):
 def quality_reference(runs, scenario):
     """(run, description) the scenario's runs are judged against, or (None, why not)."""
     finished = [m for m in runs.values() if m["scenario"] == scenario and m["status"] == "ok"]
-    ipopt = [m for m in finished if kind(m) == "reference"]
-    if ipopt:
-        return ipopt[0], "Ipopt's run"
+    references = [m for m in finished if kind(m) == "reference"]
+    if references:
+        return references[0], f"{references[0]['solver']}'s run"
     if not finished:
         return None, "none (no run finished)"
     best = min(finished, key=lambda m: m["tracking_error_mm"]["rms"])
-    return best, f"{best['solver']} at {budget_text(best)} (no Ipopt run on this scenario)"
+    return best, f"{best['solver']} at {budget_text(best)} (no reference run on this scenario)"
 
 
 def quality_text(m, reference):
@@ -283,10 +291,10 @@ def first_reaching(iterations, j_star, target):
 
 
 def convergence_rows(study):
-    j_star = study["ipopt"]["final_cost"]
+    j_star = study["solvers"][study_reference(study)]["final_cost"]
     rows = []
     for name in study_solvers(study):
-        s = study[name]
+        s = study["solvers"][name]
         its = s["iterations"]
         best = min(range(len(its)), key=lambda k: its[k]["cost"])
         after = [num(gap(its[k - 1]["cost"], j_star), 3) if len(its) >= k else "—" for k in (1, 2, 8)]
@@ -294,7 +302,8 @@ def convergence_rows(study):
                      f"{num(gap(its[best]['cost'], j_star), 3)} (it {best + 1})",
                      f"{s['elapsed_us'] / len(its):.1f}", s["status"]])
     return j_star, table(["solver", "initial cost", "gap after 1 it", "after 2", "after 8",
-                          f"after {len(study['agd']['iterations'])}", "best gap (at)", "us/it",
+                          f"after {len(study['solvers'][PAPER_SOLVERS[0]]['iterations'])}",
+                          "best gap (at)", "us/it",
                           "status"], rows)
 
 
@@ -338,7 +347,8 @@ def verdict_comparable(a, b):
 
 def claims(runs, studies):
     rows = []
-    agd_eq, ddp_eq = find(runs, "circle", "agd", "equal"), find(runs, "circle", "ddp", "equal")
+    a_name, d_name = PAPER_SOLVERS
+    agd_eq, ddp_eq = find(runs, "circle", a_name, "equal"), find(runs, "circle", d_name, "equal")
     cal_agd, cal_ddp = agd_eq["budget"]["calibration"], ddp_eq["budget"]["calibration"]
     for name, run, (claim, note) in (("AGD", agd_eq, PAPER["agd_iterations"]),
                                      ("DDP", ddp_eq, PAPER["ddp_iterations"])):
@@ -355,7 +365,7 @@ def claims(runs, studies):
                      f"{cal['per_iteration_us']:.2f} us/it{drift_text})",
                      "agrees" if n == claim else f"**differs**: {n}, not {claim}"])
 
-    agd, ddp = find(runs, "circle", "agd", "paper"), find(runs, "circle", "ddp", "paper")
+    agd, ddp = find(runs, "circle", a_name, "paper"), find(runs, "circle", d_name, "paper")
     slope, measured = iteration_ratio(agd, ddp, cal_agd, cal_ddp)
     speedup = 1 / slope
     in_band = SPEEDUP_BAND[0] <= speedup <= SPEEDUP_BAND[1]
@@ -366,7 +376,7 @@ def claims(runs, studies):
                  "agrees" if in_band else f"**differs**: AGD is {speedup:.1f}x faster per iteration, not ~4x"])
 
     for label, which in (("paper budgets", "paper"), ("equal compute, 1 ms", "equal")):
-        a, d = find(runs, "circle", "agd", which), find(runs, "circle", "ddp", which)
+        a, d = find(runs, "circle", a_name, which), find(runs, "circle", d_name, which)
         ca, cd = a["running_cost"]["mean"], d["running_cost"]["mean"]
         ta, td = a["tracking_error_mm"]["rms"], d["tracking_error_mm"]["rms"]
         rows.append([f"running cost, AGD vs DDP ({label}, circle)", PAPER["comparable"],
@@ -377,7 +387,7 @@ def claims(runs, studies):
                      verdict_comparable(ta, td)])
 
     cells, recovered_all = [], True
-    for solver in ("agd", "ddp"):
+    for solver in PAPER_SOLVERS:
         m, plain = find(runs, "disturbance", solver, "paper"), find(runs, "circle", solver, "paper")
         pushes = m.get("pushes", [])
         recovered = sum(p["recovered"] for p in pushes)
@@ -393,8 +403,10 @@ def claims(runs, studies):
                  else "**differs**: not every push is recovered from"])
 
     for horizon, study in sorted(study_by_horizon(studies).items()):
-        j_star = study["ipopt"]["final_cost"]
-        agd_its, ddp_its = study["agd"]["iterations"], study["ddp"]["iterations"]
+        reference = study_reference(study)
+        j_star = study["solvers"][reference]["final_cost"]
+        agd_its = study["solvers"][a_name]["iterations"]
+        ddp_its = study["solvers"][d_name]["iterations"]
         target = gap(ddp_its[min(2, len(ddp_its)) - 1]["cost"], j_star)
         reached = first_reaching(agd_its, j_star, target)
         best = min(gap(it["cost"], j_star) for it in agd_its)
@@ -405,7 +417,8 @@ def claims(runs, studies):
                      f"(configs/paper-setup.md, N = 5): "
                      f"cost {PAPER['crocoddyl_agd_after_8']} after 8 it vs DDP's optimum "
                      f"{PAPER['crocoddyl_ddp_optimum']}",
-                     f"J* = {j_star:.6g} (Ipopt). DDP's gap after 2 it: {target:.2g}; AGD's after 8: "
+                     f"J* = {j_star:.6g} ({reference}). DDP's gap after 2 it: {target:.2g}; "
+                     f"AGD's after 8: "
                      f"{after8:.3g} (cost {agd_its[min(8, len(agd_its)) - 1]['cost']:.4g}), best in "
                      f"{len(agd_its)}: {best:.3g}",
                      f"AGD reaches DDP's 2-iteration accuracy after {reached} it" if reached
@@ -427,13 +440,14 @@ def claims(runs, studies):
 
 
 def ocp_note(outdir, runs):
-    """The OCP's own offset from the circle, measured on the DDP run and Ipopt's."""
-    ddp = find(runs, "circle", "ddp", "paper")
+    """The OCP's own offset from the circle, measured on the DDP run and the reference's."""
+    d_name = PAPER_SOLVERS[1]
+    ddp = find(runs, "circle", d_name, "paper")
     ts = read_csv(os.path.join(outdir, "runs", ddp["time_series"]))
     start, end = ddp["scored_window_s"]
     window = [i for i, t in enumerate(ts["t_s"]) if start <= t < end]
     dx = [1e3 * (ts["ee_x_m"][i] - ts["target_x_m"][i]) for i in window]
-    ddp_eq, ipopt = find(runs, "circle", "ddp", "equal"), find(runs, "circle", "ipopt", "reference")
+    ddp_eq, ipopt = find(runs, "circle", d_name, "equal"), find(runs, "circle", None, "reference")
     return (
         f"**On the tracking errors.** At the paper's q0 the end effector of this model is "
         f"{ts['tracking_error_mm'][0]:.1f} mm from the circle's start point (the error at t = 0). "
@@ -441,8 +455,9 @@ def ocp_note(outdir, runs):
         f"over the scored window the end effector is {min(dx):.0f} to {max(dx):.0f} mm in front of "
         f"the circle's plane (x) with DDP. DDP's tracking rms is {ddp['tracking_error_mm']['rms']:.2f} "
         f"mm at {ddp['budget']['iterations']} iterations per cycle, "
-        f"{ddp_eq['tracking_error_mm']['rms']:.2f} mm at {ddp_eq['budget']['iterations']}, and Ipopt "
-        f"solved to convergence every cycle gives {ipopt['tracking_error_mm']['rms']:.2f} mm: errors "
+        f"{ddp_eq['tracking_error_mm']['rms']:.2f} mm at {ddp_eq['budget']['iterations']}, "
+        f"and {ipopt['solver']} solved to convergence every cycle gives "
+        f"{ipopt['tracking_error_mm']['rms']:.2f} mm: errors "
         f"of this size are a property of the paper's OCP on this model, not of a solver. "
         f"The authors' real-robot recordings of an earlier circle on the same cost structure "
         f"(r = 0.3 m, N = 10, 500 Hz; configs/paper-setup.md) tracked at "
@@ -467,7 +482,7 @@ def timing_spread(runs):
     machine too (ddp-al 1.26, Ipopt 1.96 in one quiet reference run)."""
     spread = {name: m["solve_time_us"]["mean"] / m["solve_time_us"]["p50"]
               for name, m in runs.items() if m["status"] == "ok" and m["solve_time_us"]["p50"]
-              and m["solver"] == "agd"
+              and m["solver"] == PAPER_SOLVERS[0]
               and m["iterations_per_cycle"]["min"] == m["iterations_per_cycle"]["max"]}
     worst = max(spread, key=spread.get)
     return worst, spread[worst]
@@ -566,7 +581,8 @@ def write_report(outdir):
                   "Status \"ok\" only means that the run did not diverge. Quality: \"good\" "
                   f"when the run finished with a tracking rms within {QUALITY:.0%} of the "
                   "reference run's (the ratio in brackets), else \"poor\"; the reference is "
-                  "Ipopt solved to convergence every cycle on the same scenario or, without "
+                  "the reference solver's run (its roles; Ipopt solved to convergence every "
+                  "cycle) on the same scenario or, without "
                   "such a run, the finished run with the lowest rms. Here it is "
                   f"{reference}. us/it: the slope b of the run's `per_iteration_fit` (t = a + b k "
                   "on 100 of its own problems, timed after the run) + its intercept a, the "
@@ -596,7 +612,8 @@ def write_report(outdir):
     for horizon, study in sorted(study_by_horizon(studies).items()):
         j_star, rows = convergence_rows(study)
         parts += [f"N = {horizon}, dt = {study['config']['ocp']['dt_s']:g} s; the gap is "
-                  f"(J - J*) / |J*| with J* = {j_star:.8g}, Ipopt's final cost.", rows]
+                  f"(J - J*) / |J*| with J* = {j_star:.8g}, the final cost of "
+                  f"{study_reference(study)} (the reference).", rows]
     parts += ["## Figures"] + figure_links(outdir, FIGURES)
     videos = video_section(outdir)
     if videos:
@@ -619,8 +636,8 @@ def headline(runs, studies):
         values[(name, "solve mean us")] = m["solve_time_us"]["mean"]
     for name, study in studies.items():
         for solver in study_solvers(study):
-            if solver in study:
-                s = study[solver]
+            if solver in study["solvers"]:
+                s = study["solvers"][solver]
                 values[(name, f"{solver} final cost")] = s["final_cost"]
                 values[(name, f"{solver} us/it")] = s["elapsed_us"] / len(s["iterations"])
     return values
@@ -630,7 +647,7 @@ def compare(new, reference):
     if not os.path.isdir(os.path.join(reference, "runs")):
         print(f"report: no reference results in {reference}/runs; nothing to compare")
         return
-    ref = headline(*load(reference))
+    ref = headline(*load(reference, skip_unreadable=True))
     print(f"{'file':<28} {'metric':<20} {'new':>11} {'reference':>11} {'new/ref':>8}")
     for key, value in new.items():
         old = ref.get(key)

@@ -6,19 +6,19 @@ Usage: robots_tasks.py RUN.json ... --out FIGURE_STEM
 Reads metrics files of `mpcbench run` labelled `robots-tasks`
 (configs/reproduce.jobs) and ignores the others. The model is the name of
 the file in config.model, the task config.task.type (a trajectory also its
-file's name); both lists come from the files. Per model and task: AGD and
-DDP at their fixed counts (the paper's 8 and 2) and at equal compute
-(budget mode equal_compute, whose calibrated count the table gives). The
-figure draws the tracking rms of the four runs per model and task.
+file's name); these lists and the solvers come from the files. Per model and
+task: each solver (in reproduce, AGD and DDP) at its fixed count (the
+paper's 8 and 2) and at equal compute (budget mode equal_compute, whose
+calibrated count the table gives). The figure draws the tracking rms of
+every run per model and task.
 report.py calls section() for the text.
 """
 import argparse
 import os
 
-from common import fail, plt, read_json, save, solver_color
+from common import fail, plt, read_result, save, solver_colors, solver_order
 
 LABEL = "robots-tasks"
-SOLVERS = ("agd", "ddp")
 
 
 def model_name(m):
@@ -65,24 +65,34 @@ def _count(m):
     return "—" if m is None else str(m["budget"]["iterations"])
 
 
+def solvers_of(cells):
+    """The solvers of the study's runs, in solver_order."""
+    return solver_order(s for cell in cells.values() for s, _ in cell)
+
+
 def table(cells):
-    """The markdown table, a row per model and task in the files' order (sorted)."""
-    fixed = {s: None for s in SOLVERS}
+    """The markdown table, a row per model and task in the files' order (sorted), per
+    solver its fixed-count rms and cost, then its equal-compute count and rms."""
+    solvers = solvers_of(cells)
+    fixed = {s: None for s in solvers}
     for cell in cells.values():
-        for s in SOLVERS:
+        for s in solvers:
             m = cell.get((s, "fixed"))
             if m is not None and fixed[s] is None:
                 fixed[s] = m["budget"]["iterations"]
-    header = ("| model | task | rms mm, agd {a} | rms mm, ddp {d} | running cost, agd {a} "
-              "| running cost, ddp {d} | equal compute: agd it | ddp it | rms mm, agd | ddp |"
-              ).format(a=fixed["agd"], d=fixed["ddp"])
-    rows = [header, "|---|---|---|---|---|---|---|---|---|---|"]
+    # The equal-compute columns: the group's title on its first solver only.
+    header = (["model", "task"] + [f"rms mm, {s} {fixed[s]}" for s in solvers]
+              + [f"running cost, {s} {fixed[s]}" for s in solvers]
+              + [("equal compute: " if i == 0 else "") + f"{s} it" for i, s in enumerate(solvers)]
+              + [("rms mm, " if i == 0 else "") + s for i, s in enumerate(solvers)])
+    rows = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for (model, task), cell in sorted(cells.items()):
         g = lambda s, w: cell.get((s, w))  # noqa: E731
-        rows.append(f"| {model} | {task} | {_rms(g('agd', 'fixed'))} | {_rms(g('ddp', 'fixed'))} "
-                    f"| {_cost(g('agd', 'fixed'))} | {_cost(g('ddp', 'fixed'))} "
-                    f"| {_count(g('agd', 'equal'))} | {_count(g('ddp', 'equal'))} "
-                    f"| {_rms(g('agd', 'equal'))} | {_rms(g('ddp', 'equal'))} |")
+        values = ([model, task] + [_rms(g(s, "fixed")) for s in solvers]
+                  + [_cost(g(s, "fixed")) for s in solvers]
+                  + [_count(g(s, "equal")) for s in solvers]
+                  + [_rms(g(s, "equal")) for s in solvers])
+        rows.append("| " + " | ".join(values) + " |")
     return "\n".join(rows)
 
 
@@ -110,7 +120,9 @@ def section(runs, figures_dir):
 
 def plot(cells, out):
     keys = sorted(cells)
-    variants = [(s, w) for w in ("fixed", "equal") for s in SOLVERS]
+    solvers = solvers_of(cells)
+    colors = solver_colors(solvers)
+    variants = [(s, w) for w in ("fixed", "equal") for s in solvers]
     fig, ax = plt.subplots(figsize=(max(6, 0.9 * len(keys) + 2), 4))
     width = 0.8 / len(variants)
     for i, (s, w) in enumerate(variants):
@@ -121,7 +133,7 @@ def plot(cells, out):
                 xs.append(k + (i - (len(variants) - 1) / 2) * width)
                 ys.append(m["tracking_error_mm"]["rms"])
         label = f"{s} {'equal compute' if w == 'equal' else 'paper count'}"
-        ax.bar(xs, ys, width, label=label, color=solver_color(s), alpha=1.0 if w == "fixed" else 0.5)
+        ax.bar(xs, ys, width, label=label, color=colors[s], alpha=1.0 if w == "fixed" else 0.5)
     ax.set_xticks(range(len(keys)))
     ax.set_xticklabels([f"{m}\n{t.replace(' (', chr(10) + '(')}" for m, t in keys], fontsize=7)
     ax.set_ylabel("tracking rms (mm)")
@@ -134,7 +146,7 @@ def main():
     parser.add_argument("runs", nargs="+", help="metrics files (RUN.json)")
     parser.add_argument("--out", required=True)
     args = parser.parse_args()
-    cells = collect(read_json(p) for p in args.runs)
+    cells = collect(read_result(p, "run") for p in args.runs)
     if not cells:
         fail(f"none of the {len(args.runs)} files is a run labelled {LABEL}")
     plot(cells, args.out)

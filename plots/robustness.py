@@ -3,7 +3,7 @@
 
 Usage: robustness.py ROBUSTNESS_DIR --out FIGURES_DIR
 
-Reads ROBUSTNESS_DIR/NAME/sweep.json (harness/sweep.py's collected tables):
+Reads ROBUSTNESS_DIR/NAME/sweep.json (harness/orchestration/sweep.py's tables):
 each row one run, its axis values, status and metrics. Per study it draws the
 tracking rms against the studied axis, a line per solver setting (diverged
 runs marked, not dropped), into FIGURES_DIR/robustness_NAME.png. report.py
@@ -12,7 +12,7 @@ calls section() for the text.
 import glob
 import os
 
-from common import fail, plt, read_json, save, solver_color, study_parser
+from common import fail, plt, read_result, save, solver_color, study_parser
 
 DOUBLED = 2.0  # the finding: where a solver's rms first reaches twice its baseline's
 
@@ -37,8 +37,8 @@ def load(directory):
     """[(study name, studied axis, [values], {solver label: [[rows, one per seed] per value]})]."""
     studies = []
     for path in sorted(glob.glob(os.path.join(directory, "*", "sweep.json"))):
-        doc = read_json(path)
-        columns = doc.get("columns", [])
+        doc = read_result(path, "sweep")
+        columns = doc["columns"]
         if "run" not in columns or "status" not in columns:
             fail(f"{path}: not a collected sweep table (no run or status column)")
         axes = columns[columns.index("run") + 1:columns.index("status")]

@@ -19,8 +19,8 @@ import numpy as np
 from matplotlib.lines import Line2D
 from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
-from common import (fail, iteration_benchmarks, plt, read_json, real_time_us, save, solver_color,
-                    solver_order)
+from common import (PAPER_SOLVERS, fail, iteration_benchmarks, plt, read_json, real_time_us, save,
+                    solver_colors, solver_order)
 
 
 
@@ -51,6 +51,7 @@ def main():
     doc = read_json(args.microbench)
     times, errors = iteration_times(doc, args.microbench)
     solvers = solver_order(times)
+    colors = solver_colors(solvers)
     all_ns = sorted({n for s in solvers for n in times[s]} | {n for _, n in errors})
 
     load = doc.get("context", {}).get("load_avg")
@@ -69,7 +70,7 @@ def main():
                         f"{'x' if (s, n) in errors else '-':>9}" for n in all_ns)
         ratio = f"{ts[-1] / ts[0]:.1f} (N={ns[-1]}/N={ns[0]})" if len(ns) > 1 else "-"
         print(f"  {s:<9}{cells}{k:>8.2f}   {ratio}")
-        color = solver_color(s)
+        color = colors[s]
         ax.loglog(ns, ts, "o", color=color)
         if math.isnan(k):
             fitted = f"no slope: N={ns[0]} only"
@@ -90,10 +91,11 @@ def main():
         for (s, n), message in sorted(errors.items()):
             print(f"  {s} N={n}: {message}")
 
-    if "agd" in times and "ddp" in times:
-        common_ns = sorted(set(times["agd"]) & set(times["ddp"]))
-        print("AGD/DDP time per iteration: "
-              + ", ".join(f"N={n}: {times['agd'][n] / times['ddp'][n]:.2f}" for n in common_ns))
+    a, d = PAPER_SOLVERS
+    if a in times and d in times:
+        common_ns = sorted(set(times[a]) & set(times[d]))
+        print(f"{a}/{d} time per iteration: "
+              + ", ".join(f"N={n}: {times[a][n] / times[d][n]:.2f}" for n in common_ns))
 
     # A slope-1 guide through the geometric middle of all points, for the eye.
     timed_ns = sorted({n for s in solvers for n in times[s]})

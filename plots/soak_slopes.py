@@ -8,8 +8,11 @@ time, of resident memory (kB/min) and of the windows' solve-time p99 and p50
 (us/min), beside the first and last values, the run's status and its largest
 tracking error. Exits 2 naming a file that is not a soak result.
 """
-import json
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from harness.orchestration import results  # noqa: E402
 
 
 def slope(xs, ys):
@@ -27,8 +30,7 @@ def fmt(value, spec):
 
 
 def summary(path):
-    with open(path) as f:
-        soak = json.load(f)
+    soak = results.read(path, "soak")
     samples = soak["samples"]
     minutes = [s["t_s"] / 60 for s in samples]
     rss = [s["rss_kb"] for s in samples]
@@ -59,7 +61,10 @@ def main():
     for path in sys.argv[1:]:
         try:
             print(f"{path}: {summary(path)}")
-        except (OSError, ValueError, KeyError, TypeError) as e:
+        except results.ResultError as e:
+            print(f"soak_slopes: {e}", file=sys.stderr)
+            sys.exit(2)
+        except (KeyError, TypeError) as e:
             print(f"soak_slopes: {path}: not a soak result ({type(e).__name__}: {e})",
                   file=sys.stderr)
             sys.exit(2)

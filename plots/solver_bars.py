@@ -5,7 +5,7 @@ Usage: solver_bars.py RUN.json [...] --scenario NAME --out OUT_STEM
 Each RUN.json is a metrics file of `mpcbench run`; the figure takes every
 unlabelled run of the scenario (labelled runs are variants), whatever its
 solver: a fixed iteration count is the paper budget, equal_compute the
-equal-compute bar, Ipopt the reference (solved to convergence every cycle,
+equal-compute bar, the reference solver (its solver_roles; Ipopt, solved to convergence every cycle,
 drawn as a line on the tracking panel). Solve times are medians (robust to
 the odd preempted solve). Bars are labelled with the iterations per cycle;
 a diverged run's bar is marked with the time it diverged (its metrics cover
@@ -16,19 +16,17 @@ import argparse
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from common import fail, plt, read_json, save, solver_color, solver_order
+from common import fail, is_reference, plt, read_result, save, solver_colors, solver_order
 
 
 def classify(paths, scenario):
     """({solver: paper-budget run}, {solver: equal-compute run}, the Ipopt run or None)."""
     paper, equal, reference = {}, {}, None
     for path in paths:
-        m = read_json(path)
-        if "solver" not in m or "tracking_error_mm" not in m:
-            fail(f"{path}: not a metrics file of `mpcbench run`")
+        m = read_result(path, "run")
         if m["scenario"] != scenario or m["config"].get("label"):
             continue
-        if m["solver"] == "ipopt":
+        if is_reference(m):
             reference = m
         elif m["budget"]["mode"] == "equal_compute":
             equal[m["solver"]] = m
@@ -48,6 +46,7 @@ def main():
     paper, equal, ref = classify(args.runs, args.scenario)
     solvers = solver_order(list(paper) + list(equal))
 
+    colors = solver_colors(solvers)
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.8))
     width = 0.38
     budgets = ((-width / 2, paper, "paper budget", None),
@@ -56,7 +55,7 @@ def main():
         for solver in (s for s in solvers if s in runs):
             m = runs[solver]
             x = solvers.index(solver) + offset
-            style = dict(color=solver_color(solver), hatch=hatch, edgecolor="white")
+            style = dict(color=colors[solver], hatch=hatch, edgecolor="white")
             values = (m["tracking_error_mm"]["rms"], m["solve_time_us"]["p50"])
             for ax, value in zip(axes, values):
                 if value is None:

@@ -6,15 +6,21 @@ import sys
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plots"))
+import common  # noqa: E402
 import fidelity  # noqa: E402
 import report  # noqa: E402
 import robots_tasks  # noqa: E402
 import robustness  # noqa: E402
 import solver_bars  # noqa: E402
 
+PLOTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "plots")
 
-def run(solver, rms, status="ok", mode="iterations", fit=None):
-    m = {"solver": solver, "scenario": "circle", "status": status, "config": {"label": ""},
+
+def run(solver, rms, status="ok", mode="iterations", fit=None, roles=()):
+    """A synthetic metrics file; roles are the solver's (a reference says so, whatever its
+    name)."""
+    m = {"kind": "run", "schema": 1, "solver_roles": list(roles),
+         "solver": solver, "scenario": "circle", "status": status, "config": {"label": ""},
          "tracking_error_mm": {"rms": rms},
          "budget": {"mode": mode, "iterations": 8, "wall_us": 1000, "tolerance": 0},
          "time_per_iteration": {"mean_us": 10.0}}
@@ -24,28 +30,35 @@ def run(solver, rms, status="ok", mode="iterations", fit=None):
 
 
 class Quality(unittest.TestCase):
-    def test_ipopt_is_the_reference_where_it_ran(self):
-        ipopt, agd = run("ipopt", 70.0), run("agd", 65.0)
-        reference, _ = report.quality_reference({"a": agd, "b": ipopt}, "circle")
+    def test_the_run_whose_roles_say_reference_is_the_reference_where_it_ran(self):
+        ipopt, agd = run("ipopt", 70.0, roles=["reference"]), run("agd", 65.0)
+        reference, text = report.quality_reference({"a": agd, "b": ipopt}, "circle")
         self.assertIs(reference, ipopt)
+        self.assertEqual(text, "ipopt's run")
         self.assertEqual(report.quality_text(ipopt, reference), "reference")
+        # By its role, not its name: another solver with the role is the reference, and
+        # ipopt without it is not.
+        other = run("newton", 80.0, roles=["reference", "handles_constraints"])
+        self.assertIs(report.quality_reference({"a": agd, "b": other}, "circle")[0], other)
+        plain = run("ipopt", 70.0)
+        self.assertIs(report.quality_reference({"a": agd, "b": plain}, "circle")[0], agd)
 
     def test_without_ipopt_the_best_finished_run_is_the_reference(self):
         agd, ddp, gd = run("agd", 99.0), run("ddp", 90.0), run("gd", 10.0, status="diverged")
         reference, text = report.quality_reference({"a": agd, "b": ddp, "c": gd}, "circle")
         self.assertIs(reference, ddp)
-        self.assertIn("no Ipopt run", text)
+        self.assertIn("no reference run", text)
         self.assertEqual(report.quality_reference({"c": gd}, "circle")[0], None)
         self.assertEqual(report.quality_text(agd, None), "no reference")
 
     def test_good_is_within_ten_percent_of_the_references_rms(self):
-        reference = run("ipopt", 100.0)
+        reference = run("ipopt", 100.0, roles=["reference"])
         self.assertEqual(report.quality_text(run("agd", 110.0), reference), "good (1.100x)")
         self.assertEqual(report.quality_text(run("agd", 90.0), reference), "good (0.900x)")
         self.assertEqual(report.quality_text(run("gd", 110.5), reference), "**poor** (1.105x)")
 
     def test_a_diverged_run_is_poor_whatever_its_rms(self):
-        reference = run("ipopt", 100.0)
+        reference = run("ipopt", 100.0, roles=["reference"])
         self.assertEqual(report.quality_text(run("gd", 50.0, status="diverged"), reference),
                          "**poor** (diverged)")
 
@@ -72,14 +85,14 @@ class MultiplierCarry(unittest.TestCase):
 
 class TimingCheck(unittest.TestCase):
     def test_only_agds_runs_at_a_fixed_count_measure_the_machine(self):
-        def timed(solver, mean, p50, iterations):
-            m = run(solver, 40.0)
+        def timed(solver, mean, p50, iterations, roles=()):
+            m = run(solver, 40.0, roles=roles)
             m["solve_time_us"] = {"mean": mean, "p50": p50}
             m["iterations_per_cycle"] = {"min": iterations[0], "max": iterations[1]}
             return m
         runs = {"agd": timed("agd", 110.0, 100.0, (8, 8)),
                 "agd-equal": timed("agd", 150.0, 100.0, (60, 85)),
-                "ipopt": timed("ipopt", 177.0, 100.0, (8, 100)),
+                "ipopt": timed("ipopt", 177.0, 100.0, (8, 100), ["reference"]),
                 "ddp": timed("ddp", 126.0, 100.0, (2, 2))}
         self.assertEqual(report.timing_spread(runs), ("agd", 1.1))
         runs["agd-2"] = timed("agd", 130.0, 100.0, (2, 2))
@@ -130,10 +143,41 @@ class IterationCost(unittest.TestCase):
 
 
 class SolversComeFromTheResultFiles(unittest.TestCase):
-    def test_a_new_solver_is_ordered_after_the_papers_in_the_tables(self):
+    def test_solvers_are_ordered_by_name_and_the_reference_last_by_its_role(self):
         runs = {n: run(n, 70.0) for n in ("agd-al", "ddp", "agd")}
+        runs["z"] = run("aaa", 60.0, roles=["reference"])
         self.assertEqual([m["solver"] for m in report.ordered(runs, "circle")],
-                         ["agd", "ddp", "agd-al"])
+                         ["agd", "agd-al", "ddp", "aaa"])
+
+    def test_colours_follow_the_names_and_differ_within_a_figure(self):
+        names = ["agd", "agd-al", "ddp", "ddp-al", "ddp-box", "gd", "ipopt", "nesterov", "new"]
+        colors = common.solver_colors(names)
+        self.assertEqual(len(set(colors.values())), len(names))
+        self.assertEqual(common.solver_colors(["ddp", "agd"]),
+                         {"agd": common.solver_color("agd"), "ddp": common.solver_color("ddp")})
+
+    def test_a_result_of_another_kind_or_schema_is_one_line_exit_two(self):
+        import json
+        import subprocess
+        import tempfile
+        with tempfile.TemporaryDirectory() as d:
+            for doc, message in ((dict(run("agd", 1.0), kind="solve"),
+                                  'kind: is "solve", expected "run"'),
+                                 (dict(run("agd", 1.0), schema=0),
+                                  "schema: is 0, this code reads 1"),
+                                 ({k: v for k, v in run("agd", 1.0).items() if k != "kind"},
+                                  'kind: missing (expected "run"')):
+                path = os.path.join(d, "x.json")
+                with open(path, "w") as f:
+                    json.dump(doc, f)
+                r = subprocess.run([sys.executable, os.path.join(PLOTS, "solver_bars.py"), path,
+                                    "--scenario", "circle", "--out", os.path.join(d, "fig")],
+                                   capture_output=True, text=True)
+                self.assertEqual(r.returncode, 2, r.stderr)
+                self.assertTrue(r.stderr.startswith(f"solver_bars.py: {path}: {message}"),
+                                r.stderr)
+                self.assertEqual(r.stderr.count("\n"), 1, r.stderr)
+                self.assertFalse(os.path.exists(os.path.join(d, "fig.png")))
 
     def test_the_bar_figure_takes_every_unlabelled_run_of_its_scenario(self):
         import json
@@ -142,7 +186,8 @@ class SolversComeFromTheResultFiles(unittest.TestCase):
         variant["config"]["label"] = "suite-v1"
         other = run("ddp", 60.0)
         other["scenario"] = "disturbance"
-        docs = [run("agd-al", 50.0), run("agd", 45.0, mode="equal_compute"), run("ipopt", 44.0),
+        docs = [run("agd-al", 50.0), run("agd", 45.0, mode="equal_compute"),
+                run("ipopt", 44.0, roles=["reference"]),
                 variant, other]
         with tempfile.TemporaryDirectory() as d:
             paths = []
@@ -186,7 +231,7 @@ class Fidelity(unittest.TestCase):
                 "old": self.run_with("agd", "suite-v1", 75.7, "iiwa14.xml")}
         text = "\n\n".join(fidelity.section(runs))
         self.assertIn("| dynamics model | iiwa14_authors.xml | authors' code |", text)
-        self.assertIn("| state regularisation weight, terminal (0.01 dt) | 0.0004 |", text)
+        self.assertIn("| OCP weight `state_reg_terminal` | 0.0004 | authors' code |", text)
         self.assertIn("| ADAM epsilon (theirs: none) | 1e-08 | suite |", text)
         self.assertIn("| tracking rms, circle, agd (mm) | 75.7 | 41.6 |", text)
         self.assertIn("| tracking rms, circle, ddp (mm) | — | 41.8 |", text)
@@ -203,7 +248,8 @@ class Robustness(unittest.TestCase):
         columns = ["run", "plant.payload_kg", "solver", "plant.seed", "status",
                    "tracking_error_mm.rms"]
         with open(os.path.join(directory, "payload", "sweep.json"), "w") as f:
-            json.dump({"sweep": "payload.json", "columns": columns, "rows": rows}, f)
+            json.dump({"kind": "sweep", "schema": 1, "sweep": "payload.json", "columns": columns,
+                       "rows": rows}, f)
 
     def row(self, kg, solver, seed, rms, status="ok"):
         return {"run": f"{kg}-{solver}-{seed}", "plant.payload_kg": kg,
