@@ -52,7 +52,7 @@ mkdir -p "$runs" "$figs"
 
 [[ -f $jobs_file ]] || { echo "reproduce: $jobs_file: no such job file" >&2; exit 2; }
 # The job lines, the file's `sweep FILE` lines expanded (exit 2 on a bad line).
-jobs=$("$python" -m harness.orchestration.jobs "$jobs_file") || exit 2
+jobs=$("$python" harness/orchestration jobs "$jobs_file") || exit 2
 echo "reproduce: $(wc -l <<< "$jobs") jobs of $jobs_file on $(nproc) cores -> $runs"
 start=$SECONDS
 if ! echo "$jobs" |

@@ -1,6 +1,6 @@
 """Compare two Google Benchmark JSON files (before and after a change).
 
-Usage: python3 -m harness.orchestration.bench_compare OLD.json NEW.json [--threshold 0.1]
+Usage: python3 harness/orchestration bench_compare OLD.json NEW.json [--threshold 0.1]
 
 For every benchmark present in both files prints the old and the new time,
 the ratio new/old, and flags a ratio above 1 + threshold as SLOWER and one

@@ -1,6 +1,6 @@
 """Regression gate: short deterministic runs against committed thresholds.
 
-Usage: python3 -m harness.orchestration.gate [--gate configs/gate.json]
+Usage: python3 harness/orchestration gate [--gate configs/gate.json]
            [--mpcbench build/mpcbench] [--override SOLVER:key.path=value ...]
            [--update] [--margin M]
 

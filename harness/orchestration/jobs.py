@@ -1,6 +1,6 @@
 """The reproduce job list: configs/reproduce.jobs with its sweep lines expanded.
 
-Usage: python3 -m harness.orchestration.jobs [FILE]   (default configs/reproduce.jobs)
+Usage: python3 harness/orchestration jobs [FILE]   (default configs/reproduce.jobs)
 
 Prints one job line a line (the format harness/run_job.sh runs: {mpcbench}
 and {out} substituted there), comments and blank lines dropped. A line
@@ -51,7 +51,7 @@ def expand(path):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("file", nargs="?", default=os.path.join("configs", "reproduce.jobs"))
+    parser.add_argument("file", nargs="?", default=os.path.join(ROOT, "configs", "reproduce.jobs"))
     args = parser.parse_args()
     try:
         lines = expand(args.file)

@@ -1,7 +1,7 @@
 """Sweeps: one base config run over axes of --set values, collected into one table.
 
-Usage: python3 -m harness.orchestration.sweep FILE --mpcbench PATH --out DIR [--jobs N]
-                                              [--jobs-only | --collect-only]
+Usage: python3 harness/orchestration sweep FILE --mpcbench PATH --out DIR [--jobs N]
+                                           [--jobs-only | --collect-only]
 
 FILE is a sweep (configs/README.md, "Sweeps"):
   {"base": "configs/circle.json", "set": ["solver.budget.iterations=8"],

@@ -1,6 +1,6 @@
 """Fair tuning: per solver a stated grid on the tuning scenario, a stated rule, held-out scenarios.
 
-Usage: python3 -m harness.orchestration.tune FILE --mpcbench PATH --out DIR [--jobs N] [--update]
+Usage: python3 harness/orchestration tune FILE --mpcbench PATH --out DIR [--jobs N] [--update]
 
 FILE is a tuning file (configs/tuning.json; configs/README.md, "Tuning"):
   {"base": "configs/circle.json", "set": ["duration_s=6", "plant.q_noise_std=0.0003"],
