@@ -86,5 +86,32 @@ TEST_F(Output, OnlyAbsentPathsAndRegularFilesAreOutputPaths) {
   EXPECT_THROW(checkOutputPath(path("trailing/"), "--out"), InputError);
 }
 
+TEST(ResultHeader, StampsKindAndSchemaAndRefusesOtherKindsInOneLine) {
+  nlohmann::json doc = {{"solver", "agd"}};
+  stampResult(doc, "run");
+  EXPECT_EQ(doc["kind"], "run");
+  EXPECT_EQ(doc["schema"], 1);
+  EXPECT_NO_THROW(checkResult(doc, "run", "a.json", "metrics"));
+  EXPECT_THROW(stampResult(doc, "metrics"), std::logic_error);
+  const auto message = [&](nlohmann::json d, const std::string& kind) {
+    try {
+      checkResult(d, kind, "a.json", "metrics");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(message(doc, "solve"), "metrics a.json: kind: is \"run\", expected \"solve\"");
+  EXPECT_EQ(message({{"solver", "agd"}}, "run"),
+            "metrics a.json: kind: missing (not a result file of mpcbench, or an old one)");
+  EXPECT_EQ(message({{"kind", "run"}, {"schema", 2}}, "run"),
+            "metrics a.json: schema: is 2, this mpcbench reads 1 (rerun the run with this build)");
+  EXPECT_EQ(message({{"kind", "run"}}, "run"),
+            "metrics a.json: schema: is missing, this mpcbench reads 1 (rerun the run with this "
+            "build)");
+  EXPECT_EQ(message(nlohmann::json::array(), "run"),
+            "metrics a.json: not a result file (not a JSON object)");
+}
+
 }  // namespace
 }  // namespace mpc
