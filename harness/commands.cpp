@@ -86,6 +86,15 @@ std::vector<std::string> modelNames() {
   return models;
 }
 
+// Each type an ocp.costs entry can name, with the name its term takes
+// unless the entry gives one (the name the metrics and the CSV use).
+nlohmann::json costTermsJson() {
+  nlohmann::json terms = nlohmann::json::array();
+  for (const TermType& t : termTypes().entries())
+    terms.push_back({{"type", t.name}, {"default_name", t.default_name}, {"doc", t.doc}});
+  return terms;
+}
+
 std::string joined(const std::vector<std::string>& names) {
   std::string text;
   for (const auto& n : names) text += " " + n;
@@ -110,7 +119,7 @@ nlohmann::json listJson() {
           {"tasks", taskTypeNames()},
           {"providers", std::vector<std::string>(std::begin(kDynamicsProviderNames),
                                                  std::end(kDynamicsProviderNames))},
-          {"cost_terms", termTypes().names()},
+          {"cost_terms", costTermsJson()},
           {"constraint_families", families},
           {"models", modelNames()},
           {"result_kinds", kinds}};
@@ -121,8 +130,10 @@ std::string listText() {
   std::vector<std::string> solvers;
   for (const auto& s : list["solvers"]) solvers.push_back(s["name"]);
   std::string text = "solvers:" + joined(solvers);
-  for (const char* key : {"scenarios", "tasks", "providers", "cost_terms", "models"})
+  for (const char* key : {"scenarios", "tasks", "providers"})
     text += std::string("\n") + key + ":" + joined(list[key].get<std::vector<std::string>>());
+  text += "\ncost terms (ocp.costs[].type):" + joined(termTypes().names());
+  text += "\nmodels:" + joined(list["models"].get<std::vector<std::string>>());
   return text + "\n";
 }
 

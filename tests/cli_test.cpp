@@ -13,6 +13,7 @@
 
 #include "harness/config.h"
 #include "harness_support.h"
+#include "problems/costs/terms.h"
 #include "solvers/registry.h"
 
 namespace mpc {
@@ -126,8 +127,15 @@ TEST_F(Cli, ListJsonNamesSolversWithRolesTermsFamiliesAndResultKinds) {
   EXPECT_EQ(list["tasks"], nlohmann::json({"circle", "figure_eight", "waypoints", "trajectory"}));
   EXPECT_EQ(list["providers"], nlohmann::json({"analytic", "mujoco-fd"}));
   EXPECT_EQ(list["scenarios"].size(), std::size(kScenarioNames));
-  EXPECT_EQ(list["cost_terms"],
-            nlohmann::json({"state_reg", "ee_tracking", "torque_reg", "ee_orientation"}));
+  std::vector<std::string> types, names;
+  for (const auto& t : list["cost_terms"]) {
+    types.push_back(t["type"]);
+    names.push_back(t["default_name"]);
+    EXPECT_FALSE(t["doc"].get<std::string>().empty()) << t;
+  }
+  EXPECT_EQ(types, termTypes().names());
+  EXPECT_EQ(names, (std::vector<std::string>{"state_reg", "ee_tracking", "torque_reg",
+                                             "ee_orientation", "joint_velocity"}));
   EXPECT_EQ(list["constraint_families"],
             nlohmann::json({"ee_half_spaces", "joint_position", "joint_velocity", "torque"}));
   EXPECT_EQ(list["result_kinds"], nlohmann::json({{"run", 1}, {"solve", 1}, {"soak", 1}}));

@@ -143,7 +143,10 @@ class NamesComeFromMpcbench(unittest.TestCase):
         """The orchestration package and the figures hold no solver, cost term or constraint
         family name as a string; the exceptions are common.PAPER_SOLVERS, the two solvers
         the paper compares (REPORT.md's claims are about them), and FAMILY_FIGURES."""
-        names = ({s["name"] for s in self.listing["solvers"]} | set(self.listing["cost_terms"])
+        # A term by the name the result files give it (a type, ee_position, is also a
+        # figure's name).
+        names = ({s["name"] for s in self.listing["solvers"]}
+                 | {t["default_name"] for t in self.listing["cost_terms"]}
                  | set(self.listing["constraint_families"]))
         self.assertIn("ipopt", names)  # the scan has something to find
         found = []
