@@ -318,7 +318,7 @@ class Loop {
     plant_state_->ee_pos = r.ee_m;
     constraints.calc(*plant_state_, x_, g_);
     for (const ConstraintSet::Family& f : constraints.families())
-      sim_.violations.push_back(violation(g_, f.row, f.residual->dim()));
+      sim_.violations.push_back(violation(g_, f.row, f.residual->size()));
   }
 
   // Step 2 integrates with the applied torque and the push.

@@ -10,7 +10,6 @@
 #include "problems/keys.h"
 #include "harness/model_defaults.h"
 #include "harness/plant.h"
-#include "problems/constraints/state_bounds.h"
 #include "problems/costs/terms.h"
 #include "problems/params.h"
 #include "solvers/registry.h"
@@ -289,105 +288,11 @@ void parseTorqueBounds(Params& constraints, Config& c) {
   if (enabled) c.ocp.control_bounds = bounds;
 }
 
-// constraints.<family> (configs/README.md): each family resolved against the
-// model into the OCP's ConstraintSettings.
-void parseJointPosition(Params& k, const ArmModel& arm, ConstraintSettings& out) {
-  Params o = k.object("joint_position");
-  const bool enabled = o.boolean("enabled", false);
-  const double margin = o.number("margin_rad", 0, 0, 10);
-  const mjModel* m = arm.mj();
-  const int nv = arm.nv();
-  Vec lower(nv), upper(nv);
-  for (int j = 0; j < m->njnt; ++j) {
-    lower[m->jnt_dofadr[j]] = m->jnt_limited[j] ? m->jnt_range[2 * j] : -kInf;
-    upper[m->jnt_dofadr[j]] = m->jnt_limited[j] ? m->jnt_range[2 * j + 1] : kInf;
-  }
-  lower = vector(o, "lower_rad", lower, nv);
-  upper = vector(o, "upper_rad", upper, nv);
-  o.finish();
-  if (!enabled) return;
-  for (int i = 0; i < nv; ++i) {
-    if (!std::isfinite(lower[i]) || !std::isfinite(upper[i]))
-      fail(o.keyPath("lower_rad"), "joint " + std::to_string(i) + " has no finite range in " +
-                                       arm.path() + ": give lower_rad and upper_rad");
-    if (!(lower[i] + margin <= upper[i] - margin))
-      fail(o.keyPath("margin_rad"), "joint " + std::to_string(i) + "'s range [" + show(lower[i]) +
-                                        ", " + show(upper[i]) + "] is empty after the margin " +
-                                        show(margin));
-  }
-  out.joint_lower_rad = lower.array() + margin;
-  out.joint_upper_rad = upper.array() - margin;
-}
-
-// KUKA's published limits fit the LBR iiwa 14 models only (both are named iiwa14*).
-bool isIiwa14(const ArmModel& arm) { return std::string(arm.mj()->names).rfind("iiwa14", 0) == 0; }
-
-void parseJointVelocity(Params& k, const ArmModel& arm, ConstraintSettings& out) {
-  Params o = k.object("joint_velocity");
-  const bool enabled = o.boolean("enabled", false);
-  const int nv = arm.nv();
-  const bool given = o.has("limit_rad_s");
-  const Vec limit =
-      vector(o, "limit_rad_s", isIiwa14(arm) ? kukaIiwa14VelocityLimits() : Vec(), nv);
-  o.finish();
-  if (!enabled) return;
-  if (!given && !isIiwa14(arm))
-    fail(o.keyPath("limit_rad_s"),
-         "has no default for " + arm.path() + " (KUKA's are the LBR iiwa 14's): give nv limits");
-  for (int i = 0; i < nv; ++i)
-    if (!(limit[i] > 0 && std::isfinite(limit[i])))
-      fail(o.keyPath("limit_rad_s") + "[" + std::to_string(i) + "]",
-           "must be finite and > 0 (got " + show(limit[i]) + ")");
-  out.joint_velocity_rad_s = limit;
-}
-
-// Normals must be unit vectors to 1e-6 (then normalised exactly), so that g
-// is the distance to the plane in metres and a typo is not silently rescaled.
-void parseHalfSpaces(Params& k, ConstraintSettings& out) {
-  const std::string key = k.keyPath("ee_half_spaces");
-  const nlohmann::json& list = k.raw("ee_half_spaces");
-  if (list.is_null()) return;
-  if (!list.is_array())
-    fail(key, "must be an array of {normal, offset_m} (got " + list.dump() + ")");
-  for (size_t j = 0; j < list.size(); ++j) {
-    Params h(list[j], key + "[" + std::to_string(j) + "]");
-    if (!h.has("normal")) fail(h.keyPath("normal"), "is required (a unit 3-vector)");
-    if (!h.has("offset_m")) fail(h.keyPath("offset_m"), "is required (metres)");
-    HalfSpace plane;
-    plane.normal = vector(h, "normal", Vec(), 3);
-    if (!(std::abs(plane.normal.norm() - 1) <= 1e-6))
-      fail(h.keyPath("normal"),
-           "must be a unit vector (its norm is " + show(plane.normal.norm()) + ")");
-    plane.normal.normalize();
-    plane.offset_m = h.number("offset_m", 0, -100, 100);
-    h.finish();
-    out.ee_half_spaces.push_back(plane);
-  }
-}
-
 void parseConstraints(Params& p, Config& c) {
   Params k = p.object("constraints");
   parseTorqueBounds(k, c);
-  parseJointPosition(k, *c.arm, c.ocp.constraints);
-  parseJointVelocity(k, *c.arm, c.ocp.constraints);
-  parseHalfSpaces(k, c.ocp.constraints);
+  c.ocp.constraints = parseConstraintFamilies(k, *c.arm);
   k.finish();
-}
-
-nlohmann::json toJson(const ConstraintSettings& s) {
-  nlohmann::json planes = nlohmann::json::array();
-  for (const HalfSpace& h : s.ee_half_spaces)
-    planes.push_back({{"normal", toJson(h.normal)}, {"offset_m", h.offset_m}});
-  nlohmann::json j = {{"joint_position", {{"enabled", s.joint_lower_rad.size() > 0}}},
-                      {"joint_velocity", {{"enabled", s.joint_velocity_rad_s.size() > 0}}},
-                      {"ee_half_spaces", planes}};
-  if (s.joint_lower_rad.size() > 0)
-    j["joint_position"].update({{"lower_rad", toJson(s.joint_lower_rad)},
-                                {"upper_rad", toJson(s.joint_upper_rad)},
-                                {"margin_rad", 0.0}});
-  if (s.joint_velocity_rad_s.size() > 0)
-    j["joint_velocity"]["limit_rad_s"] = toJson(s.joint_velocity_rad_s);
-  return j;
 }
 
 void parseInitialQ(Params& p, Config& c) {

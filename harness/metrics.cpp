@@ -163,7 +163,7 @@ nlohmann::json constraintMetrics(const Config& config, const ConstraintSet& cons
   for (size_t f = 0; f < families; ++f) {
     scored.clear();
     for (size_t i = from; i < to; ++i) scored.push_back(violations[i * families + f]);
-    const char* name = constraints.families()[f].residual->name();
+    const std::string& name = constraints.families()[f].name;
     out[name] = violationMetrics(scored, dt);
   }
   return out;

@@ -37,7 +37,7 @@ struct OcpSettings {
   std::vector<Cost> costs;  // the term list; empty: the paper's (paperTerms of CostWeights{})
   Vec x_ref;  // empty: (paper q0, 0)
   ControlBounds control_bounds;  // empty: unbounded controls
-  ConstraintSettings constraints;  // every family off by default
+  std::vector<ConstraintFamily> constraints;  // the families on; empty: unconstrained
 };
 
 // One node: its dynamics cache, its terms' weights and data, and the cost's

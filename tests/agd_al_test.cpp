@@ -67,7 +67,7 @@ TEST_P(AgdAlOpenLoop, ReachesIpoptsConstrainedOptimum) {
   EXPECT_LE(test::maxViolation(p.ocp, ipopt.us), 1e-6);
 
   Config free = c;
-  free.ocp.constraints = ConstraintSettings{};
+  free.ocp.constraints.clear();
   OpenLoopProblem unconstrained = openLoopProblem(free);
   Trajectory u = unconstrained.guess;
   makeSolver("ipopt")->solve(unconstrained.ocp, u, Budget{300, 0, 1e-9});

@@ -21,15 +21,20 @@ TEST(ConstraintConfig, FamiliesAreOffUnlessEnabled) {
   const Config c = loadConfig(test::kCircle);
   EXPECT_TRUE(ConstraintSet(c.ocp.constraints, 7).empty());
   const Config v = loadConfig(test::kCircle, {"constraints.joint_velocity.enabled=true"});
-  EXPECT_EQ(v.ocp.constraints.joint_velocity_rad_s, kukaIiwa14VelocityLimits());
+  ASSERT_EQ(v.ocp.constraints.size(), 1u);
+  const Vec limits = kukaIiwa14VelocityLimits();
+  EXPECT_EQ(v.ocp.constraints[0].residual->keys()["limit_rad_s"],
+            nlohmann::json(std::vector<double>(limits.data(), limits.data() + 7)));
   EXPECT_NEAR(kukaIiwa14VelocityLimits()[3], 75 * M_PI / 180, 1e-15);
 }
 
 TEST(ConstraintConfig, MarginShrinksTheModelsRanges) {
   const Config c = loadConfig(test::kCircle, {"constraints.joint_position.enabled=true",
                                               "constraints.joint_position.margin_rad=0.1"});
-  EXPECT_NEAR(c.ocp.constraints.joint_upper_rad[1], 2.0944 - 0.1, 1e-12);
-  EXPECT_NEAR(c.ocp.constraints.joint_lower_rad[6], -3.05433 + 0.1, 1e-12);
+  ASSERT_EQ(c.ocp.constraints.size(), 1u);
+  const nlohmann::json keys = c.ocp.constraints[0].residual->keys();
+  EXPECT_NEAR(keys["upper_rad"][1].get<double>(), 2.0944 - 0.1, 1e-12);
+  EXPECT_NEAR(keys["lower_rad"][6].get<double>(), -3.05433 + 0.1, 1e-12);
 }
 
 TEST(ConstraintConfig, ScenariosParseBackToThemselves) {

@@ -3,6 +3,7 @@
 #include <random>
 
 #include "problems/constraints/constraint_set.h"
+#include "problems/constraints/ee_half_spaces.h"
 #include "problems/constraints/state_bounds.h"
 #include "problems/ocp.h"
 #include "tests/constraint_support.h"
@@ -13,8 +14,19 @@ namespace {
 
 // Every family at once: joint ranges at 80 % of the model's, KUKA's speeds,
 // a table, a wall and a slanted plane.
-ConstraintSettings allFamilies(const ArmModel& arm) {
-  ConstraintSettings s;
+struct Settings {
+  Vec joint_lower_rad, joint_upper_rad, joint_velocity_rad_s;
+  std::vector<HalfSpace> ee_half_spaces;
+  // Throws std::invalid_argument on bad settings, as the families check them.
+  std::vector<ConstraintFamily> families() const {
+    return {{"joint_position", StateBounds::jointPositions(joint_lower_rad, joint_upper_rad)},
+            {"joint_velocity", StateBounds::jointVelocities(joint_velocity_rad_s)},
+            {"ee_half_spaces", std::make_shared<EeHalfSpaces>(ee_half_spaces)}};
+  }
+};
+
+Settings allFamilies(const ArmModel& arm) {
+  Settings s;
   s.joint_upper_rad =
       0.8 * Eigen::Map<const Eigen::Matrix<double, 2, 7>>(arm.mj()->jnt_range).row(1).transpose();
   s.joint_lower_rad = -s.joint_upper_rad;
@@ -33,15 +45,17 @@ Vec valuesAt(const ConstraintSet& set, const DynamicsProvider& p, DynamicsData& 
 }
 
 TEST(Constraints, FamiliesStackTheirRowsInOrder) {
-  const ConstraintSet set(allFamilies(*test::arm()), 7);
+  const ConstraintSet set(allFamilies(*test::arm()).families(), 7);
   ASSERT_EQ(set.families().size(), 3u);
-  EXPECT_STREQ(set.families()[0].residual->name(), "joint_position");
-  EXPECT_STREQ(set.families()[1].residual->name(), "joint_velocity");
-  EXPECT_STREQ(set.families()[2].residual->name(), "ee_half_spaces");
+  EXPECT_EQ(set.families()[0].name, "joint_position");
+  EXPECT_EQ(set.families()[1].name, "joint_velocity");
+  EXPECT_EQ(set.families()[2].name, "ee_half_spaces");
   EXPECT_EQ(set.families()[1].row, 14);
   EXPECT_EQ(set.families()[2].row, 28);
   EXPECT_EQ(set.dim(), 31);
-  EXPECT_TRUE(ConstraintSet(ConstraintSettings{}, 7).empty());
+  EXPECT_TRUE(ConstraintSet({}, 7).empty());
+  EXPECT_EQ(constraintTypes().names(),
+            (std::vector<std::string>{"joint_position", "joint_velocity", "ee_half_spaces"}));
 }
 
 // The values mean what configs/README.md says: at the paper's q0 the contact
@@ -49,8 +63,8 @@ TEST(Constraints, FamiliesStackTheirRowsInOrder) {
 // upper bound or a speed at its limit reads 0, inside reads < 0.
 TEST(Constraints, ValuesAreSignedDistancesToTheBounds) {
   auto provider = makeDynamicsProvider("analytic", test::arm());
-  const ConstraintSettings s = allFamilies(*test::arm());
-  const ConstraintSet set(s, 7);
+  const Settings s = allFamilies(*test::arm());
+  const ConstraintSet set(s.families(), 7);
   auto d = provider->createData();
   Vec x = Vec::Zero(14);
   x.head(7) = paperInitialConfiguration();
@@ -71,7 +85,7 @@ TEST(Constraints, ValuesAreSignedDistancesToTheBounds) {
 
 TEST(Constraints, JacobiansMatchCentralDifferences) {
   auto provider = makeDynamicsProvider("analytic", test::arm());
-  const ConstraintSet set(allFamilies(*test::arm()), 7);
+  const ConstraintSet set(allFamilies(*test::arm()).families(), 7);
   auto d = provider->createData();
   std::mt19937 rng(3);
   const double h = 1e-6;
@@ -97,16 +111,41 @@ TEST(Constraints, JacobiansMatchCentralDifferences) {
   }
 }
 
+// Each family is a Residual like a cost term's: its products are its dense
+// Jacobian's (the set's adjoint product above, and the Gauss-Newton block).
+TEST(Constraints, EachFamilysProductsAreItsJacobians) {
+  auto provider = makeDynamicsProvider("analytic", test::arm());
+  auto d = provider->createData();
+  std::mt19937 rng(8);
+  const Vec x = test::randomState(rng, *test::arm()), u = Vec::Zero(0);
+  provider->kinematics(*d, x.head(7), true);
+  const VecRef xr = x, ur = u;
+  for (const ConstraintFamily& f : allFamilies(*test::arm()).families()) {
+    const Residual& r = *f.residual;
+    auto data = r.createData();
+    Mat rx(r.size(), 14), ru(r.size(), 7);
+    r.calc(*data, {xr, ur, *d});
+    r.jacobians(*data, {xr, ur, *d}, rx, ru);
+    const Vec g = Vec::Random(r.size());
+    CostDerivatives out(14, 7);
+    r.addVjp(*data, {xr, ur, *d}, 0.3, g, out);
+    r.addGaussNewton(*data, {xr, ur, *d}, 0.3, out);
+    EXPECT_LT((out.lx - 0.3 * rx.transpose() * g).norm(), 1e-12) << f.name;
+    EXPECT_LT((out.lxx - 0.3 * rx.transpose() * rx).norm(), 1e-12) << f.name;
+    EXPECT_EQ(ru.norm() + out.lu.norm() + out.luu.norm(), 0) << f.name;
+  }
+}
+
 TEST(Constraints, BadSettingsNameTheFamily) {
-  auto message = [](const ConstraintSettings& s) {
+  auto message = [](const Settings& s) {
     try {
-      ConstraintSet set(s, 7);
+      ConstraintSet set(s.families(), 7);
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }
     return std::string("no error");
   };
-  ConstraintSettings s = allFamilies(*test::arm());
+  Settings s = allFamilies(*test::arm());
   s.ee_half_spaces[1].normal = Eigen::Vector3d(0, 2, 0);
   EXPECT_EQ(message(s).rfind("constraints.ee_half_spaces[1]", 0), 0u) << message(s);
   s = allFamilies(*test::arm());
@@ -117,6 +156,10 @@ TEST(Constraints, BadSettingsNameTheFamily) {
   EXPECT_EQ(message(s).rfind("constraints.joint_velocity", 0), 0u) << message(s);
   s.joint_velocity_rad_s = Vec::Ones(6);
   EXPECT_EQ(message(s).rfind("constraints.joint_velocity", 0), 0u) << message(s);
+  // Each family once, in the registry's order (a row means the same at every node).
+  const std::vector<ConstraintFamily> families = allFamilies(*test::arm()).families();
+  EXPECT_THROW(ConstraintSet({families[1], families[0]}, 7), std::invalid_argument);
+  EXPECT_THROW(ConstraintSet({families[1], families[1]}, 7), std::invalid_argument);
 }
 
 double weightedCost(Ocp& ocp, const std::vector<Vec>& us, const std::vector<Vec>& w) {
@@ -130,7 +173,7 @@ double weightedCost(Ocp& ocp, const std::vector<Vec>& us, const std::vector<Vec>
 
 TEST(Constraints, OcpGradientHookAddsTheConstraintsGradient) {
   OcpSettings settings;
-  settings.constraints = allFamilies(*test::arm());
+  settings.constraints = allFamilies(*test::arm()).families();
   Ocp ocp(makeDynamicsProvider("analytic", test::arm()), settings);
   for (int k = 0; k <= ocp.horizon(); ++k) test::setTarget(ocp, k, test::circleTarget(2.0 + k * ocp.dt()));
   Trajectory t = test::gravityGuess(ocp);

@@ -1,70 +1,89 @@
 #include "problems/constraints/constraint_set.h"
 
 #include <algorithm>
-#include <cmath>
 #include <stdexcept>
 
+#include "problems/constraints/ee_half_spaces.h"
 #include "problems/constraints/state_bounds.h"
 
 namespace mpc {
 
-namespace {
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument(what);
+const Registry<ConstraintType>& constraintTypes() {
+  static const Registry<ConstraintType> registry(
+      "constraint family",
+      {{"joint_position", "lower <= q <= upper: the model's ranges shrunk by margin_rad, or given",
+        parseJointPosition, {{"enabled", false}}},
+       {"joint_velocity", "|v_i| <= limit_rad_s[i] (KUKA's iiwa 14 limits by default)",
+        parseJointVelocity, {{"enabled", false}}},
+       {"ee_half_spaces", "n_j . p_ee(q) <= offset_m for each {normal, offset_m}", parseHalfSpaces,
+        nlohmann::json::array()}});
+  return registry;
 }
-}  // namespace
 
-ConstraintSet::ConstraintSet(const ConstraintSettings& s, int nv) {
-  const auto add = [&](std::unique_ptr<ConstraintResidual> r) {
-    const int rows = r->dim();
-    families_.push_back({std::move(r), dim_});
+std::vector<ConstraintFamily> parseConstraintFamilies(Params& constraints, const ArmModel& arm) {
+  std::vector<ConstraintFamily> families;
+  for (const ConstraintType& type : constraintTypes().entries())
+    if (auto residual = type.parse(constraints, arm))
+      families.push_back({type.name, std::move(residual)});
+  return families;
+}
+
+nlohmann::json toJson(const std::vector<ConstraintFamily>& families) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const ConstraintType& type : constraintTypes().entries()) j[type.name] = type.off;
+  for (const ConstraintFamily& f : families) j[f.name] = f.residual->keys();
+  return j;
+}
+
+ConstraintSet::ConstraintSet(const std::vector<ConstraintFamily>& families, int nv)
+    : products_(std::make_unique<CostDerivatives>(2 * nv, nv)) {
+  size_t next_type = 0;
+  const auto& types = constraintTypes().entries();
+  for (const ConstraintFamily& f : families) {
+    const std::string key = "constraints." + f.name;
+    while (next_type < types.size() && types[next_type].name != f.name) ++next_type;
+    if (next_type == types.size())
+      throw std::invalid_argument(key + ": not a family, or out of the registry's order");
+    ++next_type;
+    if (const auto* bounds = dynamic_cast<const StateBounds*>(f.residual.get()))
+      if (bounds->nv() != nv)
+        throw std::invalid_argument(key + ": needs nv = " + std::to_string(nv) + " bounds");
+    const int rows = f.residual->size();
+    auto scratch = std::make_unique<Scratch>(
+        Scratch{f.residual->createData(), Mat::Zero(rows, 2 * nv), Mat::Zero(rows, nv)});
+    families_.push_back({f.name, f.residual, dim_, std::move(scratch)});
     dim_ += rows;
-  };
-  if (s.joint_lower_rad.size() > 0 || s.joint_upper_rad.size() > 0) {
-    const char* key = "constraints.joint_position";
-    require(s.joint_lower_rad.size() == nv && s.joint_upper_rad.size() == nv,
-            std::string(key) + ": needs nv = " + std::to_string(nv) + " lower and upper bounds");
-    require(s.joint_lower_rad.allFinite() && s.joint_upper_rad.allFinite(),
-            std::string(key) + ": bounds must be finite");
-    for (int i = 0; i < nv; ++i)
-      require(s.joint_lower_rad[i] <= s.joint_upper_rad[i],
-              std::string(key) + ": joint " + std::to_string(i) + " has lower > upper");
-    add(StateBounds::jointPositions(s.joint_lower_rad, s.joint_upper_rad));
-  }
-  if (s.joint_velocity_rad_s.size() > 0) {
-    const char* key = "constraints.joint_velocity";
-    require(s.joint_velocity_rad_s.size() == nv,
-            std::string(key) + ": needs nv = " + std::to_string(nv) + " limits");
-    for (int i = 0; i < nv; ++i)
-      require(std::isfinite(s.joint_velocity_rad_s[i]) && s.joint_velocity_rad_s[i] > 0,
-              std::string(key) + ": limits must be finite and > 0");
-    add(StateBounds::jointVelocities(s.joint_velocity_rad_s));
-  }
-  if (!s.ee_half_spaces.empty()) {
-    for (size_t j = 0; j < s.ee_half_spaces.size(); ++j) {
-      const HalfSpace& h = s.ee_half_spaces[j];
-      require(h.normal.allFinite() && std::abs(h.normal.norm() - 1) <= 1e-9 &&
-                  std::isfinite(h.offset_m),
-              "constraints.ee_half_spaces[" + std::to_string(j) +
-                  "]: needs a unit normal and a finite offset");
-    }
-    add(std::make_unique<EeHalfSpaces>(s.ee_half_spaces));
   }
 }
 
+// The families need no u (dg/du = 0): an empty one, as at the terminal node.
 void ConstraintSet::calc(const DynamicsData& d, const VecRef& x, VecOut g) const {
-  for (const Family& f : families_) f.residual->calc(d, x, g.segment(f.row, f.residual->dim()));
+  const VecRef u = x.head(0);
+  for (const Family& f : families_) {
+    ResidualData& data = *f.scratch->data;
+    f.residual->calc(data, {x, u, d});
+    g.segment(f.row, f.residual->size()) = data.r;
+  }
 }
 
 void ConstraintSet::addJacobianTransposeTimes(const DynamicsData& d, const VecRef& x,
                                               const VecRef& w, VecOut lx) const {
-  for (const Family& f : families_)
-    f.residual->addJacobianTransposeTimes(d, x, w.segment(f.row, f.residual->dim()), lx);
+  const VecRef u = x.head(0);
+  for (const Family& f : families_) {
+    products_->lx.setZero();
+    f.residual->addVjp(*f.scratch->data, {x, u, d}, 1.0, w.segment(f.row, f.residual->size()),
+                       *products_);
+    lx += products_->lx;
+  }
 }
 
 void ConstraintSet::jacobian(const DynamicsData& d, const VecRef& x, MatOut gx) const {
-  for (const Family& f : families_)
-    f.residual->jacobian(d, x, gx.middleRows(f.row, f.residual->dim()));
+  const VecRef u = x.head(0);
+  for (const Family& f : families_) {
+    Scratch& s = *f.scratch;
+    f.residual->jacobians(*s.data, {x, u, d}, s.rx, s.ru);
+    gx.middleRows(f.row, f.residual->size()) = s.rx;
+  }
 }
 
 double violation(const VecRef& g, int row, int n) {

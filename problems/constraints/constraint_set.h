@@ -1,37 +1,72 @@
 // The OCP's inequality constraints g(x_k) <= 0 as a list of families (the
-// way Crocoddyl's constraint manager holds residuals), each switchable by the
-// config (constraints.<family>, configs/README.md). They apply to the states
-// x_1..x_N: x_0 is the measured state, which no control can change. Rows are
-// the families' rows in the order joint_position, joint_velocity,
-// ee_half_spaces, so a row of g means the same thing at every node.
+// way Crocoddyl's constraint manager holds residuals), each a Residual whose
+// r is g, switched on by the config (constraints.<family>, configs/README.md;
+// the family types are the registry below). They apply to the states
+// x_1..x_N: x_0 is the measured state, which no control can change. The
+// families here constrain the state alone (dg/du = 0). Rows are the
+// families' rows in the registry's order, so a row of g means the same thing
+// at every node. Control bounds are a box on u, handled as bounds
+// (problems/control_bounds.h), not as residuals.
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
-#include "problems/constraints/constraint.h"
-#include "problems/constraints/ee_half_spaces.h"
+#include "problems/residual.h"
+#include "problems/model.h"
+#include "problems/params.h"
+#include "problems/registry.h"
 
 namespace mpc {
 
-// Resolved settings (the config turns margins and defaults into these).
-struct ConstraintSettings {
-  Vec joint_lower_rad, joint_upper_rad;   // nv entries each; empty: joint_position off
-  Vec joint_velocity_rad_s;               // nv entries; empty: joint_velocity off
-  std::vector<HalfSpace> ee_half_spaces;  // empty: off
+using VecOut = Eigen::Ref<Eigen::VectorXd>;
+using MatOut = Eigen::Ref<Eigen::MatrixXd>;
+
+// One family that is on: its type's name and its residual.
+struct ConstraintFamily {
+  std::string name;
+  std::shared_ptr<const Residual> residual;
 };
+
+struct ConstraintType {
+  const char* name;  // constraints.<name>
+  const char* doc;   // one line
+  // Reads constraints.<name> from the constraints object against the model;
+  // null when the family is off. Throws std::invalid_argument naming the key.
+  std::shared_ptr<const Residual> (*parse)(Params& constraints, const ArmModel& arm);
+  // constraints.<name> as the metrics echo a family that is off.
+  nlohmann::json off;
+};
+
+// The families in their rows' order. A new family is its residual's file
+// pair and one line in constraint_set.cpp's table.
+const Registry<ConstraintType>& constraintTypes();
+
+// Every type's key of the constraints object; the caller's finish() rejects others.
+std::vector<ConstraintFamily> parseConstraintFamilies(Params& constraints, const ArmModel& arm);
+// Every type's key: the family's resolved keys when it is on, `off` otherwise.
+nlohmann::json toJson(const std::vector<ConstraintFamily>& families);
 
 class ConstraintSet {
  public:
+  // What the calls below write (they are const: the set is part of the
+  // OCP's definition), allocated once.
+  struct Scratch {
+    std::unique_ptr<ResidualData> data;
+    Mat rx, ru;  // the residual's dense Jacobians
+  };
   struct Family {
-    std::unique_ptr<ConstraintResidual> residual;
+    std::string name;
+    std::shared_ptr<const Residual> residual;
     int row;  // its first row in g
+    std::unique_ptr<Scratch> scratch;
   };
 
-  // Throws std::invalid_argument naming the setting (constraints.<family>)
-  // on wrong sizes, non-finite values, lower > upper, a limit <= 0 or a
-  // normal that is not a unit vector.
-  ConstraintSet(const ConstraintSettings& settings, int nv);
+  // families in the registry's order, each at most once; throws
+  // std::invalid_argument naming constraints.<family> otherwise or when a
+  // family bounds another number of joints than nv.
+  ConstraintSet(const std::vector<ConstraintFamily>& families, int nv);
 
   int dim() const { return dim_; }
   bool empty() const { return dim_ == 0; }
@@ -48,6 +83,7 @@ class ConstraintSet {
  private:
   std::vector<Family> families_;
   int dim_ = 0;
+  std::unique_ptr<CostDerivatives> products_;  // addVjp's, for lx
 };
 
 // max(0, max_i g_i) over rows [row, row + n) of g: how far a state is outside

@@ -1,27 +1,81 @@
 #include "problems/constraints/ee_half_spaces.h"
 
+#include <cmath>
+#include <stdexcept>
+
+#include "problems/keys.h"
+
 namespace mpc {
 
-EeHalfSpaces::EeHalfSpaces(std::vector<HalfSpace> planes) : planes_(std::move(planes)) {}
-
-void EeHalfSpaces::calc(const DynamicsData& d, const VecRef&, VecOut g) const {
-  for (size_t j = 0; j < planes_.size(); ++j)
-    g[j] = planes_[j].normal.dot(d.ee_pos) - planes_[j].offset_m;
+EeHalfSpaces::EeHalfSpaces(std::vector<HalfSpace> planes)
+    : Residual(static_cast<int>(planes.size()), kNeedsSitePosition), planes_(std::move(planes)) {
+  for (size_t j = 0; j < planes_.size(); ++j) {
+    HalfSpace& h = planes_[j];
+    const std::string at = "constraints.ee_half_spaces[" + std::to_string(j) + "]";
+    if (!(std::abs(h.normal.norm() - 1) <= 1e-6))
+      keys::fail(at + ".normal", "must be a unit vector (its norm is " +
+                                     keys::show(h.normal.norm()) + ")");
+    if (!std::isfinite(h.offset_m)) keys::fail(at + ".offset_m", "must be finite");
+    h.normal.normalize();
+  }
 }
 
-// lx_q += ee_jac^T (sum_j w_j n_j): one 3-vector, one product.
-void EeHalfSpaces::addJacobianTransposeTimes(const DynamicsData& d, const VecRef&, const VecRef& w,
-                                             VecOut lx) const {
+nlohmann::json EeHalfSpaces::keys() const {
+  nlohmann::json planes = nlohmann::json::array();
+  for (const HalfSpace& h : planes_)
+    planes.push_back({{"normal", {h.normal.x(), h.normal.y(), h.normal.z()}},
+                      {"offset_m", h.offset_m}});
+  return planes;
+}
+
+void EeHalfSpaces::calc(ResidualData& d, const NodePoint& p) const {
+  for (size_t j = 0; j < planes_.size(); ++j)
+    d.r[j] = planes_[j].normal.dot(p.dyn.ee_pos) - planes_[j].offset_m;
+}
+
+void EeHalfSpaces::jacobians(ResidualData&, const NodePoint& p, Mat& rx, Mat& ru) const {
+  const int nv = static_cast<int>(p.dyn.ee_jac.cols());
+  rx.setZero();
+  for (size_t j = 0; j < planes_.size(); ++j)
+    rx.row(j).head(nv).noalias() = planes_[j].normal.transpose() * p.dyn.ee_jac;
+  ru.setZero();
+}
+
+// lx_q += c ee_jac^T (sum_j g_j n_j): one 3-vector, one product.
+void EeHalfSpaces::addVjp(ResidualData&, const NodePoint& p, double c, const VecRef& g,
+                          CostDerivatives& out) const {
   Eigen::Vector3d pull = Eigen::Vector3d::Zero();
-  for (size_t j = 0; j < planes_.size(); ++j) pull += w[j] * planes_[j].normal;
-  lx.head(d.ee_jac.cols()).noalias() += d.ee_jac.transpose() * pull;
+  for (size_t j = 0; j < planes_.size(); ++j) pull += g[j] * planes_[j].normal;
+  out.lx.head(p.dyn.ee_jac.cols()).noalias() += c * p.dyn.ee_jac.transpose() * pull;
 }
 
-void EeHalfSpaces::jacobian(const DynamicsData& d, const VecRef&, MatOut gx) const {
-  const int nv = static_cast<int>(d.ee_jac.cols());
-  gx.setZero();
-  for (size_t j = 0; j < planes_.size(); ++j)
-    gx.row(j).head(nv).noalias() = planes_[j].normal.transpose() * d.ee_jac;
+// c J^T (sum_j n_j n_j^T) J.
+void EeHalfSpaces::addGaussNewton(ResidualData&, const NodePoint& p, double c,
+                                  CostDerivatives& out) const {
+  Eigen::Matrix3d normals = Eigen::Matrix3d::Zero();
+  for (const HalfSpace& h : planes_) normals += h.normal * h.normal.transpose();
+  const Matrix3X& jac = p.dyn.ee_jac;
+  out.lxx.topLeftCorner(jac.cols(), jac.cols()).noalias() += c * jac.transpose() * normals * jac;
+}
+
+std::shared_ptr<const Residual> parseHalfSpaces(Params& k, const ArmModel&) {
+  const std::string key = k.keyPath("ee_half_spaces");
+  const nlohmann::json& list = k.raw("ee_half_spaces");
+  if (list.is_null() || (list.is_array() && list.empty())) return nullptr;
+  if (!list.is_array())
+    keys::fail(key, "must be an array of {normal, offset_m} (got " + list.dump() + ")");
+  std::vector<HalfSpace> planes;
+  for (size_t j = 0; j < list.size(); ++j) {
+    Params h(list[j], key + "[" + std::to_string(j) + "]");
+    if (!h.has("normal")) keys::fail(h.keyPath("normal"), "is required (a unit 3-vector)");
+    if (!h.has("offset_m")) keys::fail(h.keyPath("offset_m"), "is required (metres)");
+    HalfSpace plane;
+    plane.normal = keys::vector(h, "normal", Vec(), 3);
+    plane.offset_m = h.number("offset_m", 0, -100, 100);
+    h.finish();
+    planes.push_back(plane);
+  }
+  return std::make_shared<EeHalfSpaces>(std::move(planes));
 }
 
 }  // namespace mpc

@@ -1,13 +1,14 @@
 // End-effector half-spaces n_j . p_ee(q) <= c_j (a wall, a table, a ceiling),
 // any number of them: g_j = n_j . p_ee - c_j, dg_j/dq = n_j^T ee_jac
 // (constraints.ee_half_spaces, configs/README.md). The normals are unit
-// vectors (the config is checked, not normalised), so g_j is the signed
-// distance to plane j in metres.
+// vectors within 1e-6 (checked, then normalised exactly, so that a typo is
+// not silently rescaled), so g_j is the signed distance to plane j in metres.
 #pragma once
 
 #include <vector>
 
-#include "problems/constraints/constraint.h"
+#include "problems/residual.h"
+#include "problems/params.h"
 
 namespace mpc {
 
@@ -16,18 +17,25 @@ struct HalfSpace {
   double offset_m = 0;     // c: the plane is n . p = c
 };
 
-class EeHalfSpaces : public ConstraintResidual {
+class EeHalfSpaces : public Residual {
  public:
+  // Throws std::invalid_argument naming constraints.ee_half_spaces[j].normal
+  // or .offset_m on a normal that is not a unit vector or a non-finite offset.
   explicit EeHalfSpaces(std::vector<HalfSpace> planes);
-  const char* name() const override { return "ee_half_spaces"; }
-  int dim() const override { return static_cast<int>(planes_.size()); }
-  void calc(const DynamicsData& d, const VecRef& x, VecOut g) const override;
-  void addJacobianTransposeTimes(const DynamicsData& d, const VecRef& x, const VecRef& w,
-                                 VecOut lx) const override;
-  void jacobian(const DynamicsData& d, const VecRef& x, MatOut gx) const override;
+  nlohmann::json keys() const override;
+  void calc(ResidualData& d, const NodePoint& p) const override;
+  void jacobians(ResidualData& d, const NodePoint& p, Mat& rx, Mat& ru) const override;
+  void addVjp(ResidualData& d, const NodePoint& p, double c, const VecRef& g,
+              CostDerivatives& out) const override;
+  void addGaussNewton(ResidualData& d, const NodePoint& p, double c,
+                      CostDerivatives& out) const override;
 
  private:
   std::vector<HalfSpace> planes_;
 };
+
+// constraints.ee_half_spaces, an array of {normal, offset_m}; null when empty
+// or absent.
+std::shared_ptr<const Residual> parseHalfSpaces(Params& constraints, const ArmModel& arm);
 
 }  // namespace mpc

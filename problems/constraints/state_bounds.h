@@ -1,6 +1,6 @@
 // Box bounds on one block of the state, lower <= x_b <= upper with x_b =
-// x.segment(offset, n), as g = (x_b - upper, lower - x_b) <= 0. Two families
-// (configs/README.md):
+// x.segment(offset, n), as the residual g = (x_b - upper, lower - x_b) <= 0.
+// Two families (configs/README.md):
 //   joint_position: the q block, the model's joint ranges shrunk by a margin
 //     or per-joint ranges from the config;
 //   joint_velocity: the v block, |v_i| <= limit_i, KUKA's published LBR
@@ -9,7 +9,9 @@
 
 #include <memory>
 
-#include "problems/constraints/constraint.h"
+#include "problems/residual.h"
+#include "problems/model.h"
+#include "problems/params.h"
 
 namespace mpc {
 
@@ -17,26 +19,38 @@ namespace mpc {
 // 135 deg/s (/work/shared/reference/iiwa14.md), in rad/s.
 Vec kukaIiwa14VelocityLimits();
 
-class StateBounds : public ConstraintResidual {
+class StateBounds : public Residual {
  public:
-  // lower and upper have n entries each, lower <= upper (checked by the caller).
-  StateBounds(const char* name, int offset, Vec lower, Vec upper);
+  enum class Block { Positions, Velocities };
+  // lower and upper have nv entries each, finite, lower <= upper (and
+  // symmetric for velocities); throws std::invalid_argument naming
+  // constraints.<family> otherwise.
+  StateBounds(Block block, Vec lower, Vec upper);
   // The joint_position family: lower <= q <= upper.
-  static std::unique_ptr<StateBounds> jointPositions(Vec lower, Vec upper);
-  // The joint_velocity family: -limit <= v <= limit.
-  static std::unique_ptr<StateBounds> jointVelocities(const Vec& limit);
+  static std::shared_ptr<const StateBounds> jointPositions(Vec lower, Vec upper);
+  // The joint_velocity family: -limit <= v <= limit, each limit > 0.
+  static std::shared_ptr<const StateBounds> jointVelocities(const Vec& limit);
 
-  const char* name() const override { return name_; }
-  int dim() const override { return 2 * static_cast<int>(lower_.size()); }
-  void calc(const DynamicsData& d, const VecRef& x, VecOut g) const override;
-  void addJacobianTransposeTimes(const DynamicsData& d, const VecRef& x, const VecRef& w,
-                                 VecOut lx) const override;
-  void jacobian(const DynamicsData& d, const VecRef& x, MatOut gx) const override;
+  // The joints it bounds.
+  int nv() const { return static_cast<int>(lower_.size()); }
+  nlohmann::json keys() const override;
+  void calc(ResidualData& d, const NodePoint& p) const override;
+  void jacobians(ResidualData& d, const NodePoint& p, Mat& rx, Mat& ru) const override;
+  void addVjp(ResidualData& d, const NodePoint& p, double c, const VecRef& g,
+              CostDerivatives& out) const override;
+  void addGaussNewton(ResidualData& d, const NodePoint& p, double c,
+                      CostDerivatives& out) const override;
 
  private:
-  const char* name_;
+  Block block_;
   int offset_;
   Vec lower_, upper_;
 };
+
+// constraints.joint_position {enabled, margin_rad, lower_rad, upper_rad} and
+// constraints.joint_velocity {enabled, limit_rad_s} against the model; null
+// when the family is off.
+std::shared_ptr<const Residual> parseJointPosition(Params& constraints, const ArmModel& arm);
+std::shared_ptr<const Residual> parseJointVelocity(Params& constraints, const ArmModel& arm);
 
 }  // namespace mpc

@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "problems/costs/residual.h"
+#include "problems/residual.h"
 
 namespace mpc {
 

@@ -122,7 +122,7 @@ void EeOrientation::jacobians(ResidualData& data, const NodePoint& p, Mat& rx, M
 }
 
 // c J_w^T R J_r^{-T} g: two 3x3 products and one 3 x nv, no Jacobian formed.
-void EeOrientation::addVjp(ResidualData& data, const NodePoint& p, double c, const Vec& g,
+void EeOrientation::addVjp(ResidualData& data, const NodePoint& p, double c, const VecRef& g,
                            CostDerivatives& out) const {
   auto& d = static_cast<Data&>(data);
   const Vector3d world = p.dyn.ee_rot * (d.jr_inv_.transpose() * Vector3d(g));

@@ -16,7 +16,7 @@
 
 #include <optional>
 
-#include "problems/costs/residual.h"
+#include "problems/residual.h"
 #include "problems/params.h"
 
 namespace mpc {
@@ -52,7 +52,7 @@ class EeOrientation : public Residual {
 
   void calc(ResidualData& d, const NodePoint& p) const override;
   void jacobians(ResidualData& d, const NodePoint& p, Mat& rx, Mat& ru) const override;
-  void addVjp(ResidualData& d, const NodePoint& p, double c, const Vec& g,
+  void addVjp(ResidualData& d, const NodePoint& p, double c, const VecRef& g,
               CostDerivatives& out) const override;
   void addGaussNewton(ResidualData& d, const NodePoint& p, double c,
                       CostDerivatives& out) const override;

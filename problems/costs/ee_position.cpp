@@ -38,7 +38,7 @@ void EePosition::jacobians(ResidualData&, const NodePoint& p, Mat& rx, Mat& ru) 
   ru.setZero();
 }
 
-void EePosition::addVjp(ResidualData&, const NodePoint& p, double c, const Vec& g,
+void EePosition::addVjp(ResidualData&, const NodePoint& p, double c, const VecRef& g,
                         CostDerivatives& out) const {
   const Matrix3X& jac = p.dyn.ee_jac;
   out.lx.head(jac.cols()).noalias() +=

@@ -28,7 +28,7 @@ void JointVelocity::jacobians(ResidualData&, const NodePoint&, Mat& rx, Mat& ru)
   ru.setZero();
 }
 
-void JointVelocity::addVjp(ResidualData&, const NodePoint&, double c, const Vec& g,
+void JointVelocity::addVjp(ResidualData&, const NodePoint&, double c, const VecRef& g,
                            CostDerivatives& out) const {
   out.lx.tail(size()) += c * s_.cwiseProduct(g);
 }

@@ -3,7 +3,7 @@
 // (running and terminal), without pulling the configuration anywhere.
 #pragma once
 
-#include "problems/costs/residual.h"
+#include "problems/residual.h"
 #include "problems/params.h"
 
 namespace mpc {
@@ -14,7 +14,7 @@ class JointVelocity : public Residual {
   nlohmann::json keys() const override;
   void calc(ResidualData& d, const NodePoint& p) const override;
   void jacobians(ResidualData& d, const NodePoint& p, Mat& rx, Mat& ru) const override;
-  void addVjp(ResidualData& d, const NodePoint& p, double c, const Vec& g,
+  void addVjp(ResidualData& d, const NodePoint& p, double c, const VecRef& g,
               CostDerivatives& out) const override;
   void addGaussNewton(ResidualData& d, const NodePoint& p, double c,
                       CostDerivatives& out) const override;

@@ -28,7 +28,7 @@ void StateRegularisation::jacobians(ResidualData&, const NodePoint&, Mat& rx, Ma
   ru.setZero();
 }
 
-void StateRegularisation::addVjp(ResidualData&, const NodePoint&, double c, const Vec& g,
+void StateRegularisation::addVjp(ResidualData&, const NodePoint&, double c, const VecRef& g,
                                  CostDerivatives& out) const {
   out.lx += c * s_.cwiseProduct(g);
 }

@@ -41,7 +41,7 @@ void TorqueRegularisation::jacobians(ResidualData&, const NodePoint& p, Mat& rx,
   ru.diagonal() = t_;
 }
 
-void TorqueRegularisation::addVjp(ResidualData&, const NodePoint&, double c, const Vec& g,
+void TorqueRegularisation::addVjp(ResidualData&, const NodePoint&, double c, const VecRef& g,
                                   CostDerivatives& out) const {
   out.lg += c * t_.cwiseProduct(g);
 }

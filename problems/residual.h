@@ -1,8 +1,9 @@
 // A residual r(x, u) of one OCP node and its derivatives, computed from the
 // node's state, control and DynamicsData cache (Crocoddyl's residual model):
-// a cost (problems/costs/cost.h) puts one under an activation and a weight,
-// and a constraint g(x, u) <= 0 can use the same interface (calc for g,
-// jacobians() for g_x, g_u, addVjp for g_x^T lambda).
+// a cost term (problems/costs/cost.h) puts one under an activation and a
+// weight, and a constraint family (problems/constraints/) is one with r = g
+// for g(x, u) <= 0 (calc for g, jacobians() for g_x, g_u, addVjp for
+// g_x^T lambda).
 //
 // The Jacobians are used in two forms. jacobians() writes them dense, for a
 // caller that needs the matrices (tests, constraint solvers). The cost's hot
@@ -90,7 +91,7 @@ class Residual {
   virtual void jacobians(ResidualData& d, const NodePoint& p, Mat& rx, Mat& ru) const = 0;
   // out += c (dr/dx, dr/du)^T g (a residual in u - g(q) writes into out.lg,
   // see CostDerivatives), after calc at p with derivatives in p.dyn.
-  virtual void addVjp(ResidualData& d, const NodePoint& p, double c, const Vec& g,
+  virtual void addVjp(ResidualData& d, const NodePoint& p, double c, const VecRef& g,
                       CostDerivatives& out) const = 0;
   // out += c R^T R in lxx, luu, lux (R = (dr/dx, dr/du), the Gauss-Newton
   // Hessian of c/2 |r|^2), after addVjp at p.
