@@ -151,33 +151,27 @@ void Ocp::costDerivatives(int k, const VecRef& x, const VecRef& u, bool hessians
   costDerivatives(nodes_[k], x, u, k == horizon(), hessians);
 }
 
-void Ocp::gradient(std::vector<Vec>& grad) { adjointOverCalcDiff(grad, nullptr, nullptr); }
-
-void Ocp::gradient(std::vector<Vec>& grad, const std::vector<Vec>& xs,
-                   const StateGradientHook& hook) {
-  adjointOverCalcDiff(grad, &xs, &hook);
-}
-
-void Ocp::adjointOverCalcDiff(std::vector<Vec>& grad, const std::vector<Vec>* xs,
-                              const StateGradientHook* hook) {
+void Ocp::gradientOverCalcDiff(std::vector<Vec>& grad, const std::vector<Vec>& xs,
+                               const ObjectiveExtension* extension) {
   if (!derivatives_current_)
-    throw std::logic_error("Ocp::gradient needs calcDiff after the last change of x0 or targets");
+    throw std::logic_error(
+        "Ocp::gradientOverCalcDiff needs calcDiff after the last change of x0 or targets");
   const int N = horizon();
   lambda_next_ = nodes_[N].lx;
-  if (hook) hook->addStateGradient(N, *nodes_[N].dyn, (*xs)[N], lambda_next_);
+  if (extension) extension->addStateGradient(N, *nodes_[N].dyn, xs[N], lambda_next_);
   for (int k = N - 1; k >= 0; --k) {
     const NodeData& n = nodes_[k];
     grad[k] = n.lu;
     grad[k].noalias() += n.dyn->fu.transpose() * lambda_next_;
     lambda_ = n.lx;
-    if (hook && k > 0) hook->addStateGradient(k, *n.dyn, (*xs)[k], lambda_);
+    if (extension && k > 0) extension->addStateGradient(k, *n.dyn, xs[k], lambda_);
     lambda_.noalias() += n.dyn->fx.transpose() * lambda_next_;
     lambda_.swap(lambda_next_);
   }
 }
 
 double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std::vector<Vec>& grad,
-                     const StateGradientHook* hook) {
+                     const ObjectiveExtension* extension) {
   const int N = horizon();
   derivatives_current_ = false;
   NodeData& last = nodes_[N];
@@ -185,7 +179,7 @@ double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std
   const VecRef no_u = xs[N].head(0);
   clearGradient(last);
   costs_.addGradient(last.costs, {xs[N], no_u, *last.dyn}, 1.0, last, TermSet::All);
-  if (hook) hook->addStateGradient(N, *last.dyn, xs[N], last.lx);
+  if (extension) extension->addStateGradient(N, *last.dyn, xs[N], last.lx);
   lambda_next_ = last.lx;
   double squared = 0;
   for (int k = N - 1; k >= 0; --k) {
@@ -200,7 +194,7 @@ double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std
     dynamics_->vjp(*n.dyn, x, u, dt(), lambda_next_, n.lg, lambda_, grad[k]);
     costs_.addGradient(n.costs, p, dt(), n, TermSet::SiteJacobiansOnly);
     n.lu += n.lg;
-    if (hook && k > 0) hook->addStateGradient(k, *n.dyn, x, n.lx);
+    if (extension && k > 0) extension->addStateGradient(k, *n.dyn, x, n.lx);
     grad[k] += n.lu;
     lambda_ += n.lx;
     lambda_.swap(lambda_next_);

@@ -13,8 +13,8 @@
 // and read each node's derivatives in node(k).
 // Inequality constraints g(x_k) <= 0 on nodes 1..N ride along as constraints()
 // (problems/constraints/): the OCP's cost ignores them; the solvers that
-// handle them (agd-al, ipopt) read them, with the adjoint gradient's hook for
-// a penalty's gradient. Control bounds are controlBounds() (ddp-box, agd's
+// handle them (agd-al, ddp-al, ipopt) read them, a penalty on them entering
+// the gradients as an ObjectiveExtension (problems/objective.h). Control bounds are controlBounds() (ddp-box, agd's
 // projection, ipopt).
 #pragma once
 
@@ -28,6 +28,7 @@
 #include "problems/costs/cost_sum.h"
 #include "problems/costs/paper_terms.h"
 #include "problems/dynamics.h"
+#include "problems/objective.h"
 
 namespace mpc {
 
@@ -57,16 +58,6 @@ struct TermId {
 template <class R>
 struct Term : TermId {};
 
-// What a solver adds to the states' cost gradients lx of nodes 1..N before
-// the adjoint pass propagates them (an augmented Lagrangian's penalty, whose
-// gradient is (dg/dx)^T w). d holds ee_pos and ee_jac at x's q.
-class StateGradientHook {
- public:
-  virtual void addStateGradient(int k, const DynamicsData& d, const VecRef& x, Vec& lx) const = 0;
-
- protected:
-  ~StateGradientHook() = default;
-};
 
 class Ocp {
  public:
@@ -131,21 +122,20 @@ class Ocp {
   double terminalCost(const VecRef& x);
   // fx, fu, lx, lu at (xs, us), and with hessians the Gauss-Newton lxx, luu, lux.
   void calcDiff(const std::vector<Vec>& xs, const std::vector<Vec>& us, bool hessians);
-  // dJ/du_k by the adjoint pass over the last calcDiff; throws std::logic_error
-  // when the problem changed since then.
-  void gradient(std::vector<Vec>& grad);
-  // The same with the hook's additions to lx at nodes 1..N, at the states
-  // xs of the last calcDiff (ddp-al's gradient of J + penalty).
-  void gradient(std::vector<Vec>& grad, const std::vector<Vec>& xs, const StateGradientHook& hook);
-  // dJ/du_k at (xs, us) into grad (N vectors of nu entries), by the adjoint
-  // pass with the dynamics' vector-Jacobian products: no Jacobian is formed,
-  // and a node's dynamics values are reused when its data holds them at
-  // (xs[k], us[k]), as after rollout(us, xs). Returns |dJ/dU|. It leaves in
-  // the nodes lu and an lx without the -dg/dq^T lg term, so gradient(grad)
-  // needs a new calcDiff after it. With a hook, the gradient is that of J
-  // plus whatever the hook adds to the nodes' lx.
+  // The gradient of J (with an extension, of J + sum_k P_k) over the
+  // controls into grad (N vectors of nu entries), two ways:
+  //
+  // By the adjoint pass over the last calcDiff at (xs, us), from its fx, fu,
+  // lx and lu; throws std::logic_error when the problem changed since then.
+  void gradientOverCalcDiff(std::vector<Vec>& grad, const std::vector<Vec>& xs,
+                            const ObjectiveExtension* extension = nullptr);
+  // At (xs, us) by the adjoint pass with the dynamics' vector-Jacobian
+  // products: no Jacobian is formed, and a node's dynamics values are reused
+  // when its data holds them at (xs[k], us[k]), as after rollout(us, xs).
+  // Returns the gradient's norm. It overwrites the nodes' lx and lu, so a
+  // gradientOverCalcDiff needs a new calcDiff after it.
   double gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std::vector<Vec>& grad,
-                  const StateGradientHook* hook = nullptr);
+                  const ObjectiveExtension* extension = nullptr);
   const NodeData& node(int k) const { return nodes_[k]; }
   // Node k's cost derivatives alone, from the kinematics and gravity terms the
   // last calcDiff left in node(k).dyn (calcDiff's cost part, for benchmarks);
@@ -164,9 +154,6 @@ class Ocp {
   void costDerivatives(NodeData& n, const VecRef& x, const VecRef& u, bool terminal,
                        bool hessians) const;
   void requireNode(int node) const;
-  // The two gradients over the last calcDiff (hook and xs both null or both not).
-  void adjointOverCalcDiff(std::vector<Vec>& grad, const std::vector<Vec>* xs,
-                           const StateGradientHook* hook);
   // The node's dynamics compute the site's rotation iff a term on there reads it.
   void updateNeeds(NodeData& n) const;
 

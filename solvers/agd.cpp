@@ -41,7 +41,7 @@ const SolveResult& AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
 }
 
 const SolveResult& AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget,
-                                    AugmentedLagrangian* lagrangian) {
+                                    ObjectiveExtension* extension) {
   SolveResult& result = result_;
   BudgetTracker tracker(budget, result);
   if (s_.reset_moments || static_cast<int>(m_.size()) != ocp.horizon()) reset();
@@ -55,9 +55,9 @@ const SolveResult& AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
   // The constraint values count as part of the rollout.
   const auto rollout = [&] {
     const double cost = timedRollout(ocp, t.us, t.xs, result.times);
-    if (lagrangian && std::isfinite(cost)) {
+    if (extension && std::isfinite(cost)) {
       Stopwatch clock;
-      lagrangian->evaluate(ocp, t.xs);
+      extension->evaluate(ocp, t.xs);
       result.times.rollout_us += clock.us();
     }
     return cost;
@@ -67,7 +67,7 @@ const SolveResult& AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
   double grad_norm = std::numeric_limits<double>::quiet_NaN();
   if (!std::isfinite(cost)) tracker.diverged();
   for (int k = 0; tracker.mayStart(); ++k) {
-    grad_norm = timedGradient(ocp, t.xs, t.us, grad_, result.times, lagrangian);
+    grad_norm = timedGradient(ocp, t.xs, t.us, grad_, result.times, extension);
     if (bounds.enabled()) grad_norm = projectedGradientNorm(bounds, t.us, grad_);
     if (tracker.converged(grad_norm)) break;
     Stopwatch clock;
@@ -91,7 +91,7 @@ const SolveResult& AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
     }
     cost = trial;
     tracker.record(cost, grad_norm);
-    if (lagrangian) lagrangian->iterationDone(k);
+    if (extension) extension->iterationDone(k);
   }
   tracker.finish(cost, grad_norm);
   return result;

@@ -19,7 +19,6 @@
 // bounds in the OCP the option does nothing.
 #pragma once
 
-#include "solvers/augmented_lagrangian.h"
 #include "solvers/solver.h"
 
 namespace mpc {
@@ -30,11 +29,11 @@ class AgdSolver : public Solver {
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
   const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
-  // The same iterations on the augmented Lagrangian J + sum_k P_k (agd-al;
-  // null: J), begun on this OCP. The trace and result record J and the norm
-  // of the augmented gradient.
+  // The same iterations on J + sum_k P_k, an extension's (problems/
+  // objective.h; agd-al's augmented Lagrangian, begun on this OCP; null: J).
+  // The trace and result record J and the norm of the extended gradient.
   const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget,
-                           AugmentedLagrangian* lagrangian);
+                           ObjectiveExtension* extension);
   void reset() override;
 
  private:

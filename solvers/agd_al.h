@@ -2,7 +2,7 @@
 // AGD's iterations (solvers/agd.h), for the OCP's inequality constraints
 // g(x_k) <= 0 on nodes 1..N. ADAM minimises the single-shooting problem's
 // L(U) = J(U) + sum_k P_k: the penalty's gradient enters the nodes' lx before
-// the adjoint pass (Ocp::gradient's hook), so an iteration is agd's rollout,
+// the adjoint pass (Ocp::gradient's extension), so an iteration is agd's rollout,
 // adjoint and ADAM step, one pass each.
 //
 // Parameters (solver.params): the augmented Lagrangian's, with

@@ -98,7 +98,7 @@ double AugmentedLagrangian::iterationDone(int iteration) {
   return updateWeights();
 }
 
-double AugmentedLagrangian::trialPenalty(int k, const DynamicsData& d, const VecRef& x) {
+double AugmentedLagrangian::trialValue(int k, const DynamicsData& d, const VecRef& x) {
   constraints_->calc(d, x, g_trial_);
   const Vec& lambda = lambda_[k];
   return ((lambda + mu_ * g_trial_).cwiseMax(0.0).squaredNorm() - lambda.squaredNorm()) / (2 * mu_);

@@ -41,7 +41,7 @@
 
 namespace mpc {
 
-class AugmentedLagrangian : public StateGradientHook {
+class AugmentedLagrangian : public ObjectiveExtension {
  public:
   explicit AugmentedLagrangian(int default_update_every) { s_.update_every = default_update_every; }
 
@@ -58,20 +58,15 @@ class AugmentedLagrangian : public StateGradientHook {
   void begin(const Ocp& ocp);
   void end() { constraints_ = nullptr; }
 
-  // g and the weights at the iterate xs, the nodes' data as its rollout left
-  // them; returns sum_k P_k there.
-  double evaluate(const Ocp& ocp, const std::vector<Vec>& xs);
-  // After iteration `iteration` (0-based within the solve) of the iterate
-  // last evaluated: the updates above when M divides iteration + 1. Returns
-  // sum_k P_k at that iterate under the multipliers and penalty now.
-  double iterationDone(int iteration);
-  // P_k at x without touching the iterate's values (a line search's trial);
-  // d holds ee_pos at x's q.
-  double trialPenalty(int k, const DynamicsData& d, const VecRef& x);
-  // lx += (dg/dx)^T w_k at the evaluated iterate (node k = 1..N; d holds ee_jac).
+  // The extension (problems/objective.h) P_k above: evaluate computes g and
+  // the weights at the iterate; iterationDone makes the updates above when
+  // M divides iteration + 1; the state gradient is (dg/dx)^T w_k, the
+  // Gauss-Newton Hessian mu (dg/dx)^T (dg/dx) over node k's rows with w > 0.
+  double evaluate(const Ocp& ocp, const std::vector<Vec>& xs) override;
+  double iterationDone(int iteration) override;
+  double trialValue(int k, const DynamicsData& d, const VecRef& x) override;
   void addStateGradient(int k, const DynamicsData& d, const VecRef& x, Vec& lx) const override;
-  // lx as above and lxx += mu (dg/dx)^T (dg/dx) over node k's rows with w > 0.
-  void addGaussNewton(int k, const DynamicsData& d, const VecRef& x, Vec& lx, Mat& lxx);
+  void addGaussNewton(int k, const DynamicsData& d, const VecRef& x, Vec& lx, Mat& lxx) override;
 
   // Node k's multipliers (k = 1..N; empty before the first constrained solve).
   const std::vector<Vec>& multipliers() const { return lambda_; }

@@ -81,11 +81,11 @@ bool DdpSolver::nodeStep(const Ocp&, const Vec&, const Mat& Quu, const Vec& Qu, 
 const ControlBounds& DdpSolver::bounds(const Ocp&) const { return unbounded(); }
 
 bool DdpSolver::backwardPass(const Ocp& ocp, const Trajectory& t,
-                             AugmentedLagrangian* lagrangian) {
+                             ObjectiveExtension* extension) {
   const int N = ocp.horizon();
   Vx_[N] = ocp.node(N).lx;
   Vxx_[N] = ocp.node(N).lxx;
-  if (lagrangian) lagrangian->addGaussNewton(N, *ocp.node(N).dyn, t.xs[N], Vx_[N], Vxx_[N]);
+  if (extension) extension->addGaussNewton(N, *ocp.node(N).dyn, t.xs[N], Vx_[N], Vxx_[N]);
   Vxx_[N].diagonal().array() += reg_;
   d1_ = d2_ = 0;
   for (int k = N - 1; k >= 0; --k) {
@@ -96,7 +96,7 @@ bool DdpSolver::backwardPass(const Ocp& ocp, const Trajectory& t,
     fuT_Vxx_.noalias() = fu.transpose() * Vxx_[k + 1];
     Qx_ = n.lx;
     Qxx_ = n.lxx;
-    if (lagrangian && k > 0) lagrangian->addGaussNewton(k, *n.dyn, t.xs[k], Qx_, Qxx_);
+    if (extension && k > 0) extension->addGaussNewton(k, *n.dyn, t.xs[k], Qx_, Qxx_);
     Qx_.noalias() += fx.transpose() * Vx_[k + 1];
     Qu_ = n.lu;
     Qu_.noalias() += fu.transpose() * Vx_[k + 1];
@@ -135,7 +135,7 @@ bool DdpSolver::backwardPass(const Ocp& ocp, const Trajectory& t,
 }
 
 double DdpSolver::forwardPass(Ocp& ocp, const Trajectory& t, double alpha,
-                              AugmentedLagrangian* lagrangian) {
+                              ObjectiveExtension* extension) {
   const int N = ocp.horizon();
   xs_try_[0] = ocp.initialState();
   double cost = 0, penalty = 0;
@@ -147,10 +147,10 @@ double DdpSolver::forwardPass(Ocp& ocp, const Trajectory& t, double alpha,
     cost += ocp.step(k, xs_try_[k], us_try_[k], xs_try_[k + 1]);
     if (!std::isfinite(cost)) return cost;  // the rest of a blown-up rollout is wasted time
     // step() left x_k's kinematics in node k's data.
-    if (lagrangian && k > 0) penalty += lagrangian->trialPenalty(k, *ocp.node(k).dyn, xs_try_[k]);
+    if (extension && k > 0) penalty += extension->trialValue(k, *ocp.node(k).dyn, xs_try_[k]);
   }
   trial_cost_ = cost + ocp.terminalCost(xs_try_[N]);
-  if (lagrangian) penalty += lagrangian->trialPenalty(N, *ocp.node(N).dyn, xs_try_[N]);
+  if (extension) penalty += extension->trialValue(N, *ocp.node(N).dyn, xs_try_[N]);
   return trial_cost_ + penalty;
 }
 
@@ -159,7 +159,7 @@ const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
 }
 
 const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget,
-                                    AugmentedLagrangian* lagrangian) {
+                                    ObjectiveExtension* extension) {
   const int N = ocp.horizon();
   if (static_cast<int>(t.us.size()) != N ||
       std::any_of(t.us.begin(), t.us.end(), [&](const Vec& u) { return u.size() != ocp.nu(); }))
@@ -174,7 +174,7 @@ const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
   Stopwatch clock;
   double cost = ocp.rollout(t.us, t.xs);  // J; merit is what the line search compares
   double merit = cost;
-  if (lagrangian && std::isfinite(cost)) merit += lagrangian->evaluate(ocp, t.xs);
+  if (extension && std::isfinite(cost)) merit += extension->evaluate(ocp, t.xs);
   result.times.rollout_us += clock.lap();
   result.initial_cost = cost;
   double grad_norm = std::numeric_limits<double>::quiet_NaN();
@@ -189,10 +189,7 @@ const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
       gradient_current = false;
     }
     if (!gradient_current) {
-      if (lagrangian)
-        ocp.gradient(grad_, t.xs, *lagrangian);
-      else
-        ocp.gradient(grad_);
+      ocp.gradientOverCalcDiff(grad_, t.xs, extension);
       grad_norm = projectedGradientNorm(bounds(ocp), t.us, grad_);
       gradient_current = true;
       if (!std::isfinite(grad_norm)) {
@@ -202,17 +199,17 @@ const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
       }
     }
     // Before the convergence test, so a converged solve returns gains at its solution.
-    bool direction = backwardPass(ocp, t, lagrangian);
+    bool direction = backwardPass(ocp, t, extension);
     while (!direction && reg_ < settings_.reg_max) {
       increaseRegularisation();
-      direction = backwardPass(ocp, t, lagrangian);
+      direction = backwardPass(ocp, t, extension);
     }
     result.times.algebra_us += clock.lap();
     if (tracker.converged(grad_norm)) break;
 
     bool accepted = false;
     for (double alpha = 1; direction && alpha >= settings_.alpha_min; alpha *= 0.5) {
-      const double trial = forwardPass(ocp, t, alpha, lagrangian);
+      const double trial = forwardPass(ocp, t, alpha, extension);
       if (!std::isfinite(trial)) continue;
       const double expected = -alpha * (d1_ + 0.5 * alpha * d2_);
       if (std::abs(d1_) < settings_.th_grad || merit - trial >= settings_.th_accept * expected) {
@@ -224,11 +221,11 @@ const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
         break;
       }
     }
-    if (lagrangian) {
+    if (extension) {
       // The accepted trial's rollout left its data in the nodes; a new
       // multiplier or penalty changes the merit and its gradient.
-      if (accepted) lagrangian->evaluate(ocp, t.xs);
-      merit = cost + lagrangian->iterationDone(iteration);
+      if (accepted) extension->evaluate(ocp, t.xs);
+      merit = cost + extension->iterationDone(iteration);
       gradient_current = false;
     }
     result.times.rollout_us += clock.lap();

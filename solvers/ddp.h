@@ -47,7 +47,6 @@
 
 #include <Eigen/Cholesky>
 
-#include "solvers/augmented_lagrangian.h"
 #include "solvers/solver.h"
 
 namespace mpc {
@@ -63,10 +62,11 @@ class DdpSolver : public Solver {
   nlohmann::json parameters() const override;
   // Throws std::invalid_argument when trajectory.us is not N controls of nu entries.
   const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
-  // The same iterations on the augmented Lagrangian, begun on this OCP
-  // (null: J). The trace and result record J and the augmented gradient's norm.
+  // The same iterations on J + sum_k P_k, an extension's (problems/
+  // objective.h; ddp-al's augmented Lagrangian, begun on this OCP; null: J).
+  // The trace and result record J and the extended gradient's norm.
   const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget,
-                           AugmentedLagrangian* lagrangian);
+                           ObjectiveExtension* extension);
   void reset() override { reg_ = settings_.reg_init; }
   // N gains nu x nx from the last backward pass: at the returned iterate when
   // the solve converged, else at the iterate the last iteration started from.
@@ -102,10 +102,10 @@ class DdpSolver : public Solver {
   // Gains, Vx, Vxx, d1, d2 from the OCP's last calcDiff at t (and the
   // penalty's derivatives there); false when Quu + reg I is not positive
   // definite or the value function is not finite.
-  bool backwardPass(const Ocp& ocp, const Trajectory& t, AugmentedLagrangian* lagrangian);
+  bool backwardPass(const Ocp& ocp, const Trajectory& t, ObjectiveExtension* extension);
   // Rolls the trial (xs_try_, us_try_) out from x0 along step alpha; returns
   // J + the penalty there, with J in trial_cost_.
-  double forwardPass(Ocp& ocp, const Trajectory& t, double alpha, AugmentedLagrangian* lagrangian);
+  double forwardPass(Ocp& ocp, const Trajectory& t, double alpha, ObjectiveExtension* extension);
   void increaseRegularisation();
 
   Settings settings_;

@@ -10,9 +10,9 @@ double timedRollout(Ocp& ocp, const std::vector<Vec>& us, std::vector<Vec>& xs, 
 }
 
 double timedGradient(Ocp& ocp, const std::vector<Vec>& xs, const std::vector<Vec>& us,
-                     std::vector<Vec>& grad, SolveTimes& t, const StateGradientHook* hook) {
+                     std::vector<Vec>& grad, SolveTimes& t, const ObjectiveExtension* extension) {
   Stopwatch clock;
-  const double norm = ocp.gradient(xs, us, grad, hook);
+  const double norm = ocp.gradient(xs, us, grad, extension);
   t.derivatives_us += clock.us();
   return norm;
 }

@@ -8,11 +8,11 @@ namespace mpc {
 
 // Rolls out us from the OCP's x0 into xs; returns J (non-finite if it diverged).
 double timedRollout(Ocp& ocp, const std::vector<Vec>& us, std::vector<Vec>& xs, SolveTimes& t);
-// dJ/dU at the rolled-out (xs, us) into grad (with a hook, of J plus what it
-// adds: Ocp::gradient); returns its norm.
+// dJ/dU at the rolled-out (xs, us) into grad (with an extension, of J plus
+// its P_k: Ocp::gradient); returns its norm.
 double timedGradient(Ocp& ocp, const std::vector<Vec>& xs, const std::vector<Vec>& us,
                      std::vector<Vec>& grad, SolveTimes& t,
-                     const StateGradientHook* hook = nullptr);
+                     const ObjectiveExtension* extension = nullptr);
 // Resizes v to the OCP's N controls of size nu (no-op when already so).
 void resizeControls(const Ocp& ocp, std::vector<Vec>& v);
 

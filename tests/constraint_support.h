@@ -1,5 +1,5 @@
 // What the constraint tests share: the constrained scenarios' configs, a
-// gradient hook of fixed weights, and a trajectory's violation.
+// penalty of fixed weights (an ObjectiveExtension), and a trajectory's violation.
 #pragma once
 
 #include <string>
@@ -30,17 +30,35 @@ inline std::vector<ConstrainedProblem> constrainedProblems() {
             "3.05433]"}}};
 }
 
-// Adds (dg/dx_k)^T w_k: Ocp::gradient then differentiates J + sum_k w_k . g(x_k).
-class FixedWeights : public StateGradientHook {
+// P_k = w_k . g(x_k), fixed weights: Ocp's gradients then differentiate
+// J + sum_k w_k . g(x_k).
+class FixedWeights : public ObjectiveExtension {
  public:
-  FixedWeights(const ConstraintSet& set, std::vector<Vec> w) : set_(set), w_(std::move(w)) {}
+  FixedWeights(const ConstraintSet& set, std::vector<Vec> w)
+      : set_(set), w_(std::move(w)), g_(set.dim()) {}
+  double evaluate(const Ocp& ocp, const std::vector<Vec>& xs) override {
+    value_ = 0;
+    for (int k = 1; k <= ocp.horizon(); ++k) value_ += trialValue(k, *ocp.node(k).dyn, xs[k]);
+    return value_;
+  }
   void addStateGradient(int k, const DynamicsData& d, const VecRef& x, Vec& lx) const override {
     set_.addJacobianTransposeTimes(d, x, w_[k], lx);
   }
+  // Linear in g: the Gauss-Newton Hessian of a linearised g is zero.
+  void addGaussNewton(int k, const DynamicsData& d, const VecRef& x, Vec& lx, Mat&) override {
+    addStateGradient(k, d, x, lx);
+  }
+  double trialValue(int k, const DynamicsData& d, const VecRef& x) override {
+    set_.calc(d, x, g_);
+    return w_[k].dot(g_);
+  }
+  double iterationDone(int) override { return value_; }
 
  private:
   const ConstraintSet& set_;
   std::vector<Vec> w_;
+  Vec g_;
+  double value_ = 0;
 };
 
 // g(x_k) of nodes 0..N of us's rollout (node 0's is the fixed state's).

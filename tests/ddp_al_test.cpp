@@ -97,7 +97,7 @@ TEST_P(AugmentedLagrangianDerivatives, GradientsAreTheMeritsBothWays) {
   p.ocp.rollout(t.us, t.xs);
   al.evaluate(p.ocp, t.xs);
   p.ocp.calcDiff(t.xs, t.us, false);
-  p.ocp.gradient(over_calc_diff, t.xs, al);
+  p.ocp.gradientOverCalcDiff(over_calc_diff, t.xs, &al);
   p.ocp.gradient(t.xs, t.us, adjoint, &al);
   const double h = 1e-6;
   double worst = 0, scale = 0, between = 0;
@@ -136,7 +136,7 @@ TEST(AugmentedLagrangian, GaussNewtonIsThePenaltysHessianOnLinearRows) {
   al.addGaussNewton(N, d, t.xs[N], lx, lxx);
   ASSERT_GT(lxx.norm(), 0) << "the penalty is not active at the last node";
   const double h = 1e-4;
-  const auto penalty = [&](const Vec& x) { return al.trialPenalty(N, d, x); };
+  const auto penalty = [&](const Vec& x) { return al.trialValue(N, d, x); };
   for (int i = 0; i < nx; ++i) {
     Vec plus = t.xs[N], minus = t.xs[N];
     plus[i] += h;

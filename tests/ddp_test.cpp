@@ -26,7 +26,7 @@ double rolledOutCost(Ocp& ocp, const std::vector<Vec>& us) {
 double gradientNorm(Ocp& ocp, const Trajectory& t) {
   ocp.calcDiff(t.xs, t.us, false);
   std::vector<Vec> grad(ocp.horizon(), Vec(ocp.nu()));
-  ocp.gradient(grad);
+  ocp.gradientOverCalcDiff(grad, t.xs);
   double squared = 0;
   for (const Vec& g : grad) squared += g.squaredNorm();
   return std::sqrt(squared);

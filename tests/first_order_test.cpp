@@ -37,7 +37,7 @@ std::vector<Vec> gradientAt(Ocp& ocp, Trajectory& t) {
   ocp.rollout(t.us, t.xs);
   ocp.calcDiff(t.xs, t.us, false);
   std::vector<Vec> g(ocp.horizon(), Vec(ocp.nu()));
-  ocp.gradient(g);
+  ocp.gradientOverCalcDiff(g, t.xs);
   return g;
 }
 

@@ -11,7 +11,7 @@ namespace {
 
 class IpoptPathConstraints : public testing::TestWithParam<test::ConstrainedProblem> {};
 
-std::vector<Vec> shootingGradient(Ocp& ocp, const Trajectory& t, const StateGradientHook* hook) {
+std::vector<Vec> shootingGradient(Ocp& ocp, const Trajectory& t, const ObjectiveExtension* hook) {
   std::vector<Vec> xs(ocp.horizon() + 1), grad(ocp.horizon(), Vec(ocp.nu()));
   ocp.rollout(t.us, xs);
   ocp.gradient(xs, t.us, grad, hook);

@@ -37,7 +37,7 @@ double shootingGradientNorm(mpc::Ocp& ocp, const std::vector<mpc::Vec>& us) {
   std::vector<mpc::Vec> xs(ocp.horizon() + 1), grad(ocp.horizon());
   ocp.rollout(us, xs);
   ocp.calcDiff(xs, us, false);
-  ocp.gradient(grad);
+  ocp.gradientOverCalcDiff(grad, xs);
   double squared = 0;
   for (const auto& g : grad) squared += g.squaredNorm();
   return std::sqrt(squared);
@@ -154,7 +154,7 @@ TEST(Ipopt, BoundedOptimumSatisfiesKktWithItsBoundMultipliers) {
   std::vector<mpc::Vec> xs(ocp.horizon() + 1), grad(ocp.horizon());
   ocp.rollout(trajectory.us, xs);
   ocp.calcDiff(xs, trajectory.us, false);
-  ocp.gradient(grad);
+  ocp.gradientOverCalcDiff(grad, xs);
   ASSERT_EQ(solver.boundMultipliers().size(), grad.size());
   int active = 0;
   for (int k = 0; k < ocp.horizon(); ++k) {

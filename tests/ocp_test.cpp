@@ -99,7 +99,7 @@ std::vector<Vec> calcDiffGradient(Ocp& ocp, const std::vector<Vec>& xs,
                                   const std::vector<Vec>& us) {
   ocp.calcDiff(xs, us, false);
   std::vector<Vec> grad(ocp.horizon(), Vec(ocp.nu()));
-  ocp.gradient(grad);
+  ocp.gradientOverCalcDiff(grad, xs);
   return grad;
 }
 
@@ -241,14 +241,14 @@ TEST(Ocp, GradientOrCostDerivativesBeforeCalcDiffIsALogicError) {
   Ocp ocp = test::paperOcp();
   std::vector<Vec> grad(ocp.horizon(), Vec(ocp.nu()));
   Trajectory t = test::gravityGuess(ocp);
-  EXPECT_THROW(ocp.gradient(grad), std::logic_error);
+  EXPECT_THROW(ocp.gradientOverCalcDiff(grad, t.xs), std::logic_error);
   EXPECT_THROW(ocp.costDerivatives(0, t.xs[0], t.us[0], true), std::logic_error);
-  // The product gradient overwrites the lx and lu gradient(grad) would read.
+  // The product gradient overwrites the lx and lu gradientOverCalcDiff would read.
   ocp.rollout(t.us, t.xs);
   ocp.calcDiff(t.xs, t.us, false);
   ocp.costDerivatives(0, t.xs[0], t.us[0], true);
   ocp.gradient(t.xs, t.us, grad);
-  EXPECT_THROW(ocp.gradient(grad), std::logic_error);
+  EXPECT_THROW(ocp.gradientOverCalcDiff(grad, t.xs), std::logic_error);
   EXPECT_THROW(ocp.costDerivatives(0, t.xs[0], t.us[0], true), std::logic_error);
 }
 
