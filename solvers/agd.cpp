@@ -4,32 +4,33 @@
 #include <limits>
 
 #include "solvers/first_order.h"
-#include "problems/params.h"
 
 namespace mpc {
 
-void AgdSolver::setParameters(const nlohmann::json& params) {
-  Params p(params, "solver.params");
-  Settings next;  // the defaults; assigned only when every parameter is valid
-  const double inf = std::numeric_limits<double>::infinity();
-  next.alpha = p.number("alpha", next.alpha, 0, inf);
-  next.beta1 = p.number("adam_beta1", next.beta1, 0, 1 - 1e-12);
-  next.beta2 = p.number("adam_beta2", next.beta2, 0, 1 - 1e-12);
-  next.eps = p.number("adam_eps", next.eps, 0, inf);
-  next.reset_moments = p.boolean("reset_moments", next.reset_moments);
-  next.project_controls = p.boolean("project_controls", next.project_controls);
-  p.finish();
-  s_ = next;
+const FieldTable<AgdSolver::Settings>& AgdSolver::fields() {
+  using S = Settings;
+  static const auto table =
+      FieldTable<S>()
+          .number("alpha", &S::alpha, 0.1, atLeast(0), "N m", "ADAM's constant step")
+          .number("adam_beta1", &S::beta1, 0.8, below(0, 1), "", "ADAM's first-moment decay")
+          .number("adam_beta2", &S::beta2, 0.8, below(0, 1), "", "ADAM's second-moment decay")
+          .number("adam_eps", &S::eps, 1e-8, atLeast(0), "", "added to sqrt(v_hat)")
+          .boolean("reset_moments", &S::reset_moments, false,
+                   "zero the moments at every solve instead of carrying them over")
+          .boolean("project_controls", &S::project_controls, false,
+                   "clamp the warm start and every step into `constraints.torque`'s bounds "
+                   "(projected ADAM; the moments keep the raw gradient, solvers/agd.h); "
+                   "converged when the gradient projected onto the box is below the tolerance");
+  return table;
 }
 
-nlohmann::json AgdSolver::parameters() const {
-  return {{"alpha", s_.alpha},
-          {"adam_beta1", s_.beta1},
-          {"adam_beta2", s_.beta2},
-          {"adam_eps", s_.eps},
-          {"reset_moments", s_.reset_moments},
-          {"project_controls", s_.project_controls}};
+void AgdSolver::setParameters(const nlohmann::json& params) {
+  s_ = fields().read(params, "solver.params");
 }
+
+nlohmann::json AgdSolver::parameters() const { return fields().write(s_); }
+
+std::vector<ParameterPart> AgdSolver::parameterDocs() const { return {{"agd", fields().docs()}}; }
 
 void AgdSolver::reset() {
   m_.clear();

@@ -29,6 +29,7 @@ class AgdSolver : public Solver {
   std::string name() const override { return "agd"; }
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
+  std::vector<ParameterPart> parameterDocs() const override;
   const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
   // The same iterations on the augmented Lagrangian J + sum_k P_k (agd-al;
   // null: J), begun on this OCP. The trace and result record J and the norm
@@ -38,12 +39,12 @@ class AgdSolver : public Solver {
   void reset() override;
 
  private:
-  struct Settings {  // the defaults are the paper's
-    double alpha = 0.1, beta1 = 0.8, beta2 = 0.8, eps = 1e-8;
-    bool reset_moments = false;
-    bool project_controls = false;
+  struct Settings {  // keys, defaults (the paper's) and bounds: agd.cpp's table
+    double alpha, beta1, beta2, eps;
+    bool reset_moments, project_controls;
   };
-  Settings s_;
+  static const FieldTable<Settings>& fields();
+  Settings s_ = fields().defaults();
   std::vector<Vec> m_, v_, grad_, previous_us_;
   SolveResult result_;  // solve() returns it
 };

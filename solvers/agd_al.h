@@ -6,8 +6,7 @@
 // adjoint and ADAM step, one pass each.
 //
 // Parameters (solver.params): the augmented Lagrangian's, with
-// multiplier_update_every = 4 by default, and agd's (alpha, adam_beta1,
-// adam_beta2, adam_eps, reset_moments, project_controls), passed to it.
+// multiplier_update_every = 4 by default, and agd's, passed to it.
 //
 // Budget: iterations count inner (ADAM) iterations; the tolerance applies to
 // |dL/dU|. The trace and result record J, not L. Without constraints agd-al

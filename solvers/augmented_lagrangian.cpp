@@ -2,47 +2,52 @@
 
 #include <algorithm>
 #include <limits>
-#include <stdexcept>
 
 #include "problems/params.h"
 
 namespace mpc {
 
 namespace {
-const char* const kKeys[] = {"penalty_initial",     "penalty_max",
-                             "penalty_growth",      "violation_decrease",
-                             "violation_tolerance", "multiplier_update_every",
-                             "reset_multipliers"};
 const double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
+FieldTable<AugmentedLagrangian::Settings> AugmentedLagrangian::fields(int default_update_every) {
+  using S = Settings;
+  return FieldTable<S>()
+      .number("penalty_initial", &S::penalty_initial, 100, in(1e-12, 1e12), "",
+              "mu at the start and after a reset")
+      .number("penalty_max", &S::penalty_max, 1e6, in(1e-12, 1e12).notBelow("penalty_initial"),
+              "", "the cap on mu")
+      .number("penalty_growth", &S::penalty_growth, 10, in(1, 1e6), "", "mu's growth factor")
+      .number("violation_decrease", &S::violation_decrease, 0.25, in(0, 1), "",
+              "mu grows when the violation did not fall by this factor since the last update")
+      .number("violation_tolerance", &S::violation_tolerance, 1e-4, atLeast(0), "",
+              "a violation at or below it never grows mu")
+      .integer("multiplier_update_every", &S::update_every, default_update_every, 1, 1000000,
+               "iterations", "inner iterations per multiplier update")
+      .boolean("reset_multipliers", &S::reset_multipliers, false,
+               "start every solve from zero multipliers and `penalty_initial` instead of "
+               "carrying them over");
+}
+
+AugmentedLagrangian::AugmentedLagrangian(int default_update_every)
+    : fields_(fields(default_update_every)), s_(fields_.defaults()) {}
+
 void AugmentedLagrangian::setParameters(const nlohmann::json& params, Solver& inner) {
   Params p(params, "solver.params");
-  Settings next;
-  next.update_every = s_.update_every;  // the solver's default stays its default
-  next.penalty_initial = p.number("penalty_initial", next.penalty_initial, 1e-12, 1e12);
-  next.penalty_max = p.number("penalty_max", next.penalty_max, 1e-12, 1e12);
-  if (next.penalty_max < next.penalty_initial)
-    throw std::invalid_argument(p.keyPath("penalty_max") + ": must be >= penalty_initial");
-  next.penalty_growth = p.number("penalty_growth", next.penalty_growth, 1, 1e6);
-  next.violation_decrease = p.number("violation_decrease", next.violation_decrease, 0, 1);
-  next.violation_tolerance = p.number("violation_tolerance", next.violation_tolerance, 0, kInf);
-  next.update_every = p.integer("multiplier_update_every", next.update_every, 1, 1000000);
-  next.reset_multipliers = p.boolean("reset_multipliers", next.reset_multipliers);
+  const Settings next = fields_.read(p);
   nlohmann::json rest = params;
-  for (const char* key : kKeys) rest.erase(key);
+  for (const std::string& key : fields_.keys()) rest.erase(key);
   inner.setParameters(rest);  // which names any key neither knows
   s_ = next;
 }
 
-void AugmentedLagrangian::addParameters(nlohmann::json& j) const {
-  j.update({{"penalty_initial", s_.penalty_initial},
-            {"penalty_max", s_.penalty_max},
-            {"penalty_growth", s_.penalty_growth},
-            {"violation_decrease", s_.violation_decrease},
-            {"violation_tolerance", s_.violation_tolerance},
-            {"multiplier_update_every", s_.update_every},
-            {"reset_multipliers", s_.reset_multipliers}});
+void AugmentedLagrangian::addParameters(nlohmann::json& j) const { fields_.write(s_, j); }
+
+std::vector<ParameterPart> AugmentedLagrangian::parameterDocs(const Solver& inner) const {
+  std::vector<ParameterPart> parts = inner.parameterDocs();
+  parts.push_back({"augmented Lagrangian", fields_.docs()});
+  return parts;
 }
 
 void AugmentedLagrangian::begin(const Ocp& ocp) {

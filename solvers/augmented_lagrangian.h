@@ -16,15 +16,9 @@
 //                c > violation_tolerance and c > violation_decrease c_prev
 //                (the violation did not fall by that factor since the last
 //                update); then c_prev <- c.
-// Parameters (solver.params):
-//   penalty_initial        mu at the start and after a reset      (default 100)
-//   penalty_max            the cap on mu                          (default 1e6)
-//   penalty_growth         beta, mu's factor                      (default 10)
-//   violation_decrease     the factor c must fall by per update   (default 0.25)
-//   violation_tolerance    c at or below it never grows mu        (default 1e-4)
-//   multiplier_update_every  M, iterations per update             (the solver's default)
-//   reset_multipliers      start every solve from lambda = 0, mu = penalty_initial
-//                          (default false: carried over)
+// Parameters (solver.params): the table in augmented_lagrangian.cpp declares
+// each key above with its default and bounds; multiplier_update_every's
+// default is the solver's.
 //
 // MPC: lambda, mu and c_prev carry over between solves like ADAM's moments,
 // node by node without a shift (the warm start's controls are not shifted
@@ -43,7 +37,7 @@ namespace mpc {
 
 class AugmentedLagrangian : public StateGradientHook {
  public:
-  explicit AugmentedLagrangian(int default_update_every) { s_.update_every = default_update_every; }
+  explicit AugmentedLagrangian(int default_update_every);
 
   // Reads the keys above from params and gives the rest to the inner
   // solver; throws std::invalid_argument naming a bad or unknown key.
@@ -51,6 +45,8 @@ class AugmentedLagrangian : public StateGradientHook {
   void setParameters(const nlohmann::json& params, Solver& inner);
   // The keys above with their values, added to the inner solver's.
   void addParameters(nlohmann::json& params) const;
+  // The inner solver's parts, then this one's.
+  std::vector<ParameterPart> parameterDocs(const Solver& inner) const;
   void reset() { lambda_.clear(); }
 
   // Before a solve on the OCP with constraints: sizes or resets the
@@ -80,12 +76,14 @@ class AugmentedLagrangian : public StateGradientHook {
  private:
   double updateWeights();  // w_k from lambda, mu and g; returns sum_k P_k (and keeps it)
 
-  struct Settings {
-    double penalty_initial = 100, penalty_max = 1e6, penalty_growth = 10;
-    double violation_decrease = 0.25, violation_tolerance = 1e-4;
-    int update_every = 1;
-    bool reset_multipliers = false;
+  struct Settings {  // keys, defaults and bounds: the table of fields_
+    double penalty_initial, penalty_max, penalty_growth;
+    double violation_decrease, violation_tolerance;
+    int update_every;
+    bool reset_multipliers;
   };
+  static FieldTable<Settings> fields(int default_update_every);
+  FieldTable<Settings> fields_;
   Settings s_;
   const ConstraintSet* constraints_ = nullptr;  // the solving OCP's
   // Per node 0..N (node 0, the fixed initial state, stays unused).

@@ -20,6 +20,7 @@ class AugmentedSolver : public Solver {
     al_.addParameters(j);
     return j;
   }
+  std::vector<ParameterPart> parameterDocs() const override { return al_.parameterDocs(inner_); }
   const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override {
     if (ocp.constraints().empty()) return inner_.solve(ocp, trajectory, budget);
     al_.begin(ocp);

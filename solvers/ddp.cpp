@@ -6,32 +6,40 @@
 #include <stdexcept>
 
 #include "solvers/budget.h"
-#include "problems/params.h"
 
 namespace mpc {
 
-void DdpSolver::setParameters(const nlohmann::json& params) {
-  Params p(params, "solver.params");
-  Settings s;
-  // reg grows multiplicatively, so it needs a positive floor to grow from.
-  s.reg_min = p.number("reg_min", s.reg_min, 1e-20, 1e20);
-  s.reg_max = p.number("reg_max", std::max(s.reg_max, s.reg_min), s.reg_min, 1e20);
-  s.reg_init =
-      p.number("reg_init", std::clamp(s.reg_init, s.reg_min, s.reg_max), s.reg_min, s.reg_max);
-  s.reg_factor = p.number("reg_factor", s.reg_factor, 1.1, 1e6);
-  s.th_accept = p.number("th_accept", s.th_accept, 0, 1);
-  s.th_grad = p.number("th_grad", s.th_grad, 0, std::numeric_limits<double>::infinity());
-  s.alpha_min = p.number("alpha_min", s.alpha_min, 1e-12, 1);
-  p.finish();
-  settings_ = s;
-  reg_ = s.reg_init;
+const FieldTable<DdpSolver::Settings>& DdpSolver::fields() {
+  using S = Settings;
+  static const auto table =
+      FieldTable<S>()
+          // reg grows multiplicatively, so it needs a positive floor to grow from.
+          .number("reg_min", &S::reg_min, 1e-9, in(1e-20, 1e20), "",
+                  "the regularisation's floor")
+          .number("reg_max", &S::reg_max, 1e9, between("reg_min", 1e20), "",
+                  "the regularisation's cap")
+          .number("reg_init", &S::reg_init, 1e-9, between("reg_min", "reg_max"), "",
+                  "the first regularisation, at the start and after a reset")
+          .number("reg_factor", &S::reg_factor, 10, in(1.1, 1e6), "",
+                  "the regularisation's growth and shrink factor")
+          .number("th_accept", &S::th_accept, 0.1, in(0, 1), "",
+                  "the line search accepts when the decrease >= `th_accept` x the expected one")
+          .number("th_grad", &S::th_grad, 1e-12, atLeast(0), "",
+                  "below this expected decrease d1 a step is taken without the cost test")
+          .number("alpha_min", &S::alpha_min, 1.0 / 512, in(1e-12, 1), "",
+                  "the smallest line-search step (the default: Crocoddyl's ten steps 1 .. 2^-9)");
+  return table;
 }
 
-nlohmann::json DdpSolver::parameters() const {
-  return {{"reg_init", settings_.reg_init},   {"reg_min", settings_.reg_min},
-          {"reg_max", settings_.reg_max},     {"reg_factor", settings_.reg_factor},
-          {"th_accept", settings_.th_accept}, {"th_grad", settings_.th_grad},
-          {"alpha_min", settings_.alpha_min}};
+void DdpSolver::setParameters(const nlohmann::json& params) {
+  settings_ = fields().read(params, "solver.params");
+  reg_ = settings_.reg_init;
+}
+
+nlohmann::json DdpSolver::parameters() const { return fields().write(settings_); }
+
+std::vector<ParameterPart> DdpSolver::parameterDocs() const {
+  return {{"ddp", fields().docs()}};
 }
 
 void DdpSolver::allocate(const Ocp& ocp) {

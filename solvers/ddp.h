@@ -58,9 +58,9 @@ class DdpSolver : public Solver {
   DdpSolver(const DdpSolver&) = delete;
   DdpSolver& operator=(const DdpSolver&) = delete;
   std::string name() const override { return "ddp"; }
-  // Keys: reg_init, reg_min, reg_max, reg_factor, th_accept, th_grad, alpha_min.
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
+  std::vector<ParameterPart> parameterDocs() const override;
   // Throws std::invalid_argument when trajectory.us is not N controls of nu entries.
   const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
   // The same iterations on the augmented Lagrangian, begun on this OCP
@@ -87,15 +87,10 @@ class DdpSolver : public Solver {
   virtual const ControlBounds& bounds(const Ocp& ocp) const;
 
  private:
-  struct Settings {
-    double reg_init = 1e-9;
-    double reg_min = 1e-9;
-    double reg_max = 1e9;
-    double reg_factor = 10;
-    double th_accept = 0.1;
-    double th_grad = 1e-12;
-    double alpha_min = 1.0 / 512;  // Crocoddyl's ten step lengths 1 .. 2^-9
+  struct Settings {  // keys, defaults and bounds: ddp.cpp's table
+    double reg_init, reg_min, reg_max, reg_factor, th_accept, th_grad, alpha_min;
   };
+  static const FieldTable<Settings>& fields();
 
   // Sizes the per-node storage for the OCP; allocates only when N, nx or nu change.
   void allocate(const Ocp& ocp);
@@ -108,7 +103,7 @@ class DdpSolver : public Solver {
   double forwardPass(Ocp& ocp, const Trajectory& t, double alpha, AugmentedLagrangian* lagrangian);
   void increaseRegularisation();
 
-  Settings settings_;
+  Settings settings_ = fields().defaults();
   double reg_ = settings_.reg_init;
   double d1_ = 0, d2_ = 0, trial_cost_ = 0;
 

@@ -9,7 +9,7 @@
 // Parameters (solver.params): the augmented Lagrangian's, with
 // multiplier_update_every = 1 by default (DDP's iterate moves far in one
 // iteration, and at 2 iterations per cycle an update every 4 would wait two
-// cycles), and ddp's (reg_init, reg_min, ...), passed to it.
+// cycles), and ddp's, passed to it.
 //
 // Budget: iterations count DDP iterations; the tolerance applies to the
 // projected |dL/dU|. The trace and result record J, not L. Without

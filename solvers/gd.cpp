@@ -4,27 +4,30 @@
 #include <limits>
 
 #include "solvers/first_order.h"
-#include "problems/params.h"
 
 namespace mpc {
 
-void GdSolver::setParameters(const nlohmann::json& params) {
-  Params p(params, "solver.params");
-  Settings next;  // the defaults; assigned only when every parameter is valid
-  next.alpha = p.number("alpha", next.alpha, 0, std::numeric_limits<double>::infinity());
-  next.armijo = p.boolean("armijo", next.armijo);
-  next.armijo_c = p.number("armijo_c", next.armijo_c, 0, 1);
-  next.max_backtracks = p.integer("max_backtracks", next.max_backtracks, 0, 100);
-  p.finish();
-  s_ = next;
+const FieldTable<GdSolver::Settings>& GdSolver::fields() {
+  using S = Settings;
+  static const auto table =
+      FieldTable<S>()
+          .number("alpha", &S::alpha, 2e-3, atLeast(0), "",
+                  "the constant step (Armijo: the first trial step)")
+          .boolean("armijo", &S::armijo, false,
+                   "backtrack (halve) until J(u - a g) <= J(u) - `armijo_c` a |g|^2")
+          .number("armijo_c", &S::armijo_c, 1e-4, in(0, 1), "", "the sufficient-decrease constant")
+          .integer("max_backtracks", &S::max_backtracks, 30, 0, 100, "",
+                   "halvings per iteration");
+  return table;
 }
 
-nlohmann::json GdSolver::parameters() const {
-  return {{"alpha", s_.alpha},
-          {"armijo", s_.armijo},
-          {"armijo_c", s_.armijo_c},
-          {"max_backtracks", s_.max_backtracks}};
+void GdSolver::setParameters(const nlohmann::json& params) {
+  s_ = fields().read(params, "solver.params");
 }
+
+nlohmann::json GdSolver::parameters() const { return fields().write(s_); }
+
+std::vector<ParameterPart> GdSolver::parameterDocs() const { return {{"gd", fields().docs()}}; }
 
 const SolveResult& GdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
   SolveResult& result = result_;

@@ -15,16 +15,18 @@ class GdSolver : public Solver {
   std::string name() const override { return "gd"; }
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
+  std::vector<ParameterPart> parameterDocs() const override;
   const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
   void reset() override {}
 
  private:
-  struct Settings {
-    double alpha = 2e-3, armijo_c = 1e-4;
-    bool armijo = false;
-    int max_backtracks = 30;
+  struct Settings {  // keys, defaults and bounds: gd.cpp's table
+    double alpha, armijo_c;
+    bool armijo;
+    int max_backtracks;
   };
-  Settings s_;
+  static const FieldTable<Settings>& fields();
+  Settings s_ = fields().defaults();
   std::vector<Vec> grad_, trial_us_, trial_xs_;
   SolveResult result_;  // solve() returns it
 };

@@ -10,7 +10,6 @@
 
 #include "solvers/budget.h"
 #include "solvers/first_order.h"
-#include "problems/params.h"
 
 namespace mpc {
 
@@ -361,23 +360,27 @@ SolveStatus toSolveStatus(Ipopt::ApplicationReturnStatus s, bool wall_clock_stop
 IpoptSolver::IpoptSolver() = default;
 IpoptSolver::~IpoptSolver() = default;
 
+const FieldTable<IpoptSolver::Settings>& IpoptSolver::fields() {
+  using S = Settings;
+  static const auto table =
+      FieldTable<S>()
+          .choice("hessian", &S::gauss_newton, true,
+                  {{"gauss-newton", true}, {"limited-memory", false}},
+                  "the OCP's Gauss-Newton Hessian, or Ipopt's L-BFGS")
+          .integer("verbosity", &S::verbosity, 0, 0, 12, "",
+                   "Ipopt's print_level (0 prints nothing)");
+  return table;
+}
+
 void IpoptSolver::setParameters(const nlohmann::json& params) {
-  Params p(params, "solver.params");
-  const std::string hessian = p.string("hessian", "gauss-newton");
-  if (hessian != "gauss-newton" && hessian != "limited-memory")
-    throw std::invalid_argument(p.keyPath("hessian") +
-                                ": must be \"gauss-newton\" or \"limited-memory\" (got \"" +
-                                hessian + "\")");
-  const int verbosity = p.integer("verbosity", 0, 0, 12);
-  p.finish();
-  gauss_newton_ = hessian == "gauss-newton";
-  verbosity_ = verbosity;
+  s_ = fields().read(params, "solver.params");
   app_.reset();
 }
 
-nlohmann::json IpoptSolver::parameters() const {
-  return {{"hessian", gauss_newton_ ? "gauss-newton" : "limited-memory"},
-          {"verbosity", verbosity_}};
+nlohmann::json IpoptSolver::parameters() const { return fields().write(s_); }
+
+std::vector<ParameterPart> IpoptSolver::parameterDocs() const {
+  return {{"ipopt", fields().docs()}};
 }
 
 const SolveResult& IpoptSolver::solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) {
@@ -392,9 +395,9 @@ const SolveResult& IpoptSolver::solve(Ocp& ocp, Trajectory& trajectory, const Bu
     auto app = std::make_unique<Application>();
     app->ipopt = IpoptApplicationFactory();
     Ipopt::OptionsList& options = *app->ipopt->Options();
-    options.SetIntegerValue("print_level", verbosity_);
+    options.SetIntegerValue("print_level", s_.verbosity);
     options.SetStringValue("sb", "yes");
-    options.SetStringValue("hessian_approximation", gauss_newton_ ? "exact" : "limited-memory");
+    options.SetStringValue("hessian_approximation", s_.gauss_newton ? "exact" : "limited-memory");
     // "" reads no options file (Initialize() would read ./ipopt.opt).
     if (app->ipopt->Initialize("") != Ipopt::Solve_Succeeded)
       throw std::runtime_error("ipopt: the application failed to initialise");
@@ -410,7 +413,7 @@ const SolveResult& IpoptSolver::solve(Ocp& ocp, Trajectory& trajectory, const Bu
   // two are the same.
   options.SetNumericValue("acceptable_tol", tol);
 
-  auto* nlp = new OcpNlp(ocp, trajectory, gauss_newton_, tracker, result);
+  auto* nlp = new OcpNlp(ocp, trajectory, s_.gauss_newton, tracker, result);
   const Ipopt::SmartPtr<Ipopt::TNLP> owner = nlp;
   const Ipopt::ApplicationReturnStatus ipopt_status = app_->ipopt->OptimizeTNLP(owner);
   if (nlp->error()) std::rethrow_exception(nlp->error());

@@ -54,10 +54,9 @@ class IpoptSolver : public Solver {
   ~IpoptSolver() override;
 
   std::string name() const override { return "ipopt"; }
-  // {"hessian": "gauss-newton" | "limited-memory",
-  //  "verbosity": 0..12 (Ipopt's print_level; 0 prints nothing)}
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
+  std::vector<ParameterPart> parameterDocs() const override;
   const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
   // Nothing carries over: each solve starts Ipopt's multipliers afresh.
   void reset() override {}
@@ -72,8 +71,12 @@ class IpoptSolver : public Solver {
   // (registering every option) costs ~150 us, as much as a DDP solve.
   struct Application;
 
-  bool gauss_newton_ = true;
-  int verbosity_ = 0;
+  struct Settings {  // keys, defaults and bounds: ipopt.cpp's table
+    bool gauss_newton;  // else limited-memory
+    int verbosity;
+  };
+  static const FieldTable<Settings>& fields();
+  Settings s_ = fields().defaults();
   std::vector<Vec> bound_multipliers_;
   std::unique_ptr<Application> app_;  // null until the first solve after setParameters
   SolveResult result_;  // solve() returns it

@@ -2,45 +2,32 @@
 
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 
 #include "solvers/first_order.h"
-#include "problems/params.h"
 
 namespace mpc {
 
-namespace {
-const char* restartName(NesterovSolver::Restart r) {
-  switch (r) {
-    case NesterovSolver::Restart::None: return "none";
-    case NesterovSolver::Restart::Function: return "function";
-    case NesterovSolver::Restart::Gradient: return "gradient";
-  }
-  return "none";
+const FieldTable<NesterovSolver::Settings>& NesterovSolver::fields() {
+  using S = Settings;
+  static const auto table =
+      FieldTable<S>()
+          .number("alpha", &S::alpha, 2e-3, atLeast(0), "", "the constant step")
+          .choice("restart", &S::restart, Restart::Gradient,
+                  {{"none", Restart::None},
+                   {"function", Restart::Function},
+                   {"gradient", Restart::Gradient}},
+                  "adaptive restart: never, when J rises, or when grad J(y) . (u+ - u) > 0");
+  return table;
 }
-}  // namespace
 
 void NesterovSolver::setParameters(const nlohmann::json& params) {
-  Params p(params, "solver.params");
-  // Assigned only when every parameter is valid.
-  const double alpha =
-      p.number("alpha", kDefaultAlpha, 0, std::numeric_limits<double>::infinity());
-  const std::string name = p.string("restart", "gradient");
-  Restart restart;
-  if (name == "none") restart = Restart::None;
-  else if (name == "function") restart = Restart::Function;
-  else if (name == "gradient") restart = Restart::Gradient;
-  else
-    throw std::invalid_argument(p.keyPath("restart") +
-                                ": must be \"none\", \"function\" or \"gradient\" (got \"" +
-                                name + "\")");
-  p.finish();
-  alpha_ = alpha;
-  restart_ = restart;
+  s_ = fields().read(params, "solver.params");
 }
 
-nlohmann::json NesterovSolver::parameters() const {
-  return {{"alpha", alpha_}, {"restart", restartName(restart_)}};
+nlohmann::json NesterovSolver::parameters() const { return fields().write(s_); }
+
+std::vector<ParameterPart> NesterovSolver::parameterDocs() const {
+  return {{"nesterov", fields().docs()}};
 }
 
 const SolveResult& NesterovSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
@@ -69,7 +56,7 @@ const SolveResult& NesterovSolver::solve(Ocp& ocp, Trajectory& t, const Budget& 
       break;
     }
     Stopwatch clock;
-    for (int n = 0; n < N; ++n) next_us_[n] = y_us_[n] - alpha_ * grad_[n];
+    for (int n = 0; n < N; ++n) next_us_[n] = y_us_[n] - s_.alpha * grad_[n];
     result.times.algebra_us += clock.lap();
     const double next_cost = timedRollout(ocp, next_us_, next_xs_, result.times);
     if (!std::isfinite(next_cost)) {
@@ -79,8 +66,8 @@ const SolveResult& NesterovSolver::solve(Ocp& ocp, Trajectory& t, const Budget& 
     clock.lap();
     double progress = 0;  // grad J(y) . (u+ - u)
     for (int n = 0; n < N; ++n) progress += grad_[n].dot(next_us_[n] - t.us[n]);
-    const bool restart = (restart_ == Restart::Function && next_cost > cost) ||
-                         (restart_ == Restart::Gradient && progress > 0);
+    const bool restart = (s_.restart == Restart::Function && next_cost > cost) ||
+                         (s_.restart == Restart::Gradient && progress > 0);
     double beta = 0;
     if (restart) {
       momentum_t = 1;

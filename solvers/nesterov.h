@@ -21,13 +21,17 @@ class NesterovSolver : public Solver {
   std::string name() const override { return "nesterov"; }
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
+  std::vector<ParameterPart> parameterDocs() const override;
   const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
   void reset() override {}
 
  private:
-  static constexpr double kDefaultAlpha = 2e-3;
-  double alpha_ = kDefaultAlpha;
-  Restart restart_ = Restart::Gradient;
+  struct Settings {  // keys, defaults and bounds: nesterov.cpp's table
+    double alpha;
+    Restart restart;
+  };
+  static const FieldTable<Settings>& fields();
+  Settings s_ = fields().defaults();
   std::vector<Vec> grad_, y_us_, y_xs_, next_us_, next_xs_;
   SolveResult result_;  // solve() returns it
 };

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "problems/fields.h"
 #include "problems/ocp.h"
 
 namespace mpc {
@@ -49,6 +50,14 @@ struct SolveResult {
   double elapsed_us = 0;
 };
 
+// One part of a solver's parameters: the rows of a field table
+// (problems/fields.h) under the name of whose they are. ddp-box's one part is
+// ddp's; agd-al's are agd's, then the augmented Lagrangian's.
+struct ParameterPart {
+  std::string owner;  // "ddp", "augmented Lagrangian"
+  std::vector<FieldDoc> fields;
+};
+
 class Solver {
  public:
   virtual ~Solver() = default;
@@ -56,6 +65,8 @@ class Solver {
   // Throws std::invalid_argument naming an unknown parameter or a bad value.
   virtual void setParameters(const nlohmann::json& params) = 0;
   virtual nlohmann::json parameters() const = 0;
+  // The field tables behind both, for the generated docs (solvers/parameter_table.h).
+  virtual std::vector<ParameterPart> parameterDocs() const = 0;
   // Improves the warm start in place under the budget. On return the
   // trajectory is finite, feasible (xs rolled out from the OCP's x0) and
   // the best the solver has: a diverging iterate is never returned.
