@@ -11,6 +11,7 @@
 #include "harness/config.h"
 #include "harness/render.h"
 #include "harness/soak.h"
+#include "solvers/parameter_table.h"
 
 namespace {
 
@@ -69,6 +70,9 @@ int main(int argc, char** argv) {
   list->add_flag("--json", list_json,
                  "as JSON: solvers with their roles, tasks, providers, scenarios, cost terms, "
                  "constraint families, models, result kinds");
+  bool list_params = false;
+  list->add_flag("--params-markdown", list_params,
+                 "configs/README.md's table of solver parameters, from the solvers' tables");
   CLI::App* render = app.add_subcommand(
       "render", "replay a run in MuJoCo offscreen (EGL) to an H.264 MP4 through ffmpeg");
   std::string metrics;
@@ -113,6 +117,8 @@ int main(int argc, char** argv) {
     } else if (*render) {
       mpc::renderCommand(metrics, out, render_options);
       std::cout << out << "\n";
+    } else if (list_params) {
+      std::cout << mpc::solverParameterTable();
     } else {
       std::cout << (list_json ? mpc::listJson().dump(2) + "\n" : mpc::listText());
     }

@@ -14,6 +14,7 @@
 #include "harness/config.h"
 #include "harness_support.h"
 #include "problems/costs/terms.h"
+#include "solvers/parameter_table.h"
 #include "solvers/registry.h"
 
 namespace mpc {
@@ -100,6 +101,12 @@ TEST_F(Cli, ListNamesEverySolverScenarioProviderAndModel) {
   EXPECT_NE(r.out.find("tasks: circle figure_eight waypoints trajectory\n"), std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("models: iiwa14 iiwa14_authors panda ur5e\n"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, ListParamsMarkdownPrintsTheGeneratedTable) {
+  const Outcome r = mpcbench("list --params-markdown");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, solverParameterTable());
 }
 
 TEST_F(Cli, ListJsonNamesSolversWithRolesTermsFamiliesAndResultKinds) {
