@@ -95,7 +95,8 @@ std::string joined(const std::vector<std::string>& names) {
 
 nlohmann::json listJson() {
   nlohmann::json solvers = nlohmann::json::array();
-  for (const auto& n : solverNames()) solvers.push_back({{"name", n}, {"roles", solverRoles(n)}});
+  for (const SolverType& s : solverTypes().entries())
+    solvers.push_back({{"name", s.name}, {"roles", s.roles}});
   // The constraint families are the keys of the resolved config's
   // constraints section, as every run's metrics file holds it.
   const nlohmann::json config =
@@ -105,11 +106,9 @@ nlohmann::json listJson() {
   nlohmann::json kinds = nlohmann::json::object();
   for (const auto& [kind, schema] : kResultSchemas) kinds[kind] = schema;
   return {{"solvers", solvers},
-          {"scenarios", std::vector<std::string>(std::begin(kScenarioNames),
-                                                 std::end(kScenarioNames))},
-          {"tasks", taskTypeNames()},
-          {"providers", std::vector<std::string>(std::begin(kDynamicsProviderNames),
-                                                 std::end(kDynamicsProviderNames))},
+          {"scenarios", scenarios().names()},
+          {"tasks", taskTypes().names()},
+          {"providers", dynamicsProviders().names()},
           {"cost_terms", termTypes().names()},
           {"constraint_families", families},
           {"models", modelNames()},

@@ -166,9 +166,10 @@ void parseModel(Params& p, const std::string& base_dir, Config& c) {
     fail(p.keyPath("model"), e.what());
   }
   parsePlant(p, base_dir, c);
-  c.provider = oneOf(p, "provider", c.provider, kDynamicsProviderNames, "dynamics provider");
+  const DynamicsProviderType& provider = keys::oneOf(p, "provider", c.provider, dynamicsProviders());
+  c.provider = provider.name;
   try {
-    c.dynamics = makeDynamicsProvider(c.provider, c.arm);
+    c.dynamics = provider.make(c.arm);
   } catch (const std::exception& e) {
     fail(p.keyPath("provider"), e.what());
   }
@@ -494,13 +495,7 @@ void parseDisturbance(Params& p, Config& c) {
 void parseSolver(Params& p, Config& c) {
   Params s = p.object("solver");
   SolverConfig& sc = c.solver;
-  sc.name = s.string("name", sc.name);
-  const auto names = solverNames();
-  if (std::find(names.begin(), names.end(), sc.name) == names.end()) {
-    std::string valid;
-    for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
-    fail(s.keyPath("name"), "unknown solver '" + sc.name + "' (valid: " + valid + ")");
-  }
+  sc.name = keys::oneOf(s, "name", sc.name, solverTypes()).name;
   const nlohmann::json& params = s.raw("params");
   if (!params.is_null() && !params.is_object())
     fail(s.keyPath("params"), "must be an object (got " + params.dump() + ")");
@@ -527,6 +522,17 @@ void parseSolver(Params& p, Config& c) {
 
 }  // namespace
 
+const Registry<ScenarioType>& scenarios() {
+  static const Registry<ScenarioType> table(
+      "scenario", {
+                      {"circle", "the paper's circle: a config with pushes is rejected"},
+                      {"disturbance", "the circle with defaultPushes() unless disturbance.pushes"},
+                      {"circle-wall", "nothing: its config holds the wall"},
+                      {"circle-joint-limit", "nothing: its config holds the joint limit"},
+                  });
+  return table;
+}
+
 const char* toString(BudgetMode mode) { return kBudgetModes[static_cast<int>(mode)]; }
 const char* toString(Schedule schedule) { return kSchedules[static_cast<int>(schedule)]; }
 
@@ -552,7 +558,7 @@ Config parseConfig(const nlohmann::json& config_doc, const std::string& base_dir
     Params p(doc, "");
     Config c;
     c.label = p.string("label", c.label);
-    c.scenario = oneOf(p, "scenario", c.scenario, kScenarioNames, "scenario");
+    c.scenario = keys::oneOf(p, "scenario", c.scenario, scenarios()).name;
     c.duration_s = positive(p, "duration_s", c.duration_s, 3600);
     parseModel(p, base_dir, c);
     parseInitialQ(p, c);

@@ -14,6 +14,7 @@
 
 #include "harness/tasks/registry.h"
 #include "problems/ocp.h"
+#include "problems/registry.h"
 
 namespace mpc {
 
@@ -24,9 +25,15 @@ class InputError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-// The constrained circles are the circle with constraints (their configs).
-const char* const kScenarioNames[] = {"circle", "disturbance", "circle-wall",
-                                      "circle-joint-limit"};
+// The config's `scenario`: what it selects beyond the config's own keys. It
+// names the study section a run belongs to (REPORT.md groups by it), not the
+// run: a run's label is runLabel(). The constrained circles are the circle
+// with constraints (their configs).
+struct ScenarioType {
+  const char* name;
+  const char* selects;  // one line: what the name changes
+};
+const Registry<ScenarioType>& scenarios();
 
 // How the nodes get their targets and tracking weights (harness/scenario.h):
 // by the cycle's phase with the terminal node at running node N-1's target

@@ -70,9 +70,8 @@ nlohmann::json withModelDefaults(const nlohmann::json& doc, const std::string& m
   const nlohmann::json tasks = defaults.value("tasks", nlohmann::json::object());
   if (!tasks.is_object())
     throw std::invalid_argument(file + ": tasks: must be an object of task types");
-  const std::vector<std::string> types = taskTypeNames();
   for (const auto& [type, keys] : tasks.items()) {
-    if (std::find(types.begin(), types.end(), type) == types.end())
+    if (!taskTypes().find(type))
       throw std::invalid_argument(file + ": tasks." + type + ": not a task type");
     if (!keys.is_object())
       throw std::invalid_argument(file + ": tasks." + type + ": must be an object (got " +

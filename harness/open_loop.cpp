@@ -24,13 +24,12 @@ OpenLoopProblem openLoopProblem(const Config& c) {
 }
 
 nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& solvers) {
-  const auto names = solverNames();
   for (size_t i = 0; i < solvers.size(); ++i) {
     if (solvers[i].empty()) throw InputError("--solvers: the list has an empty name");
-    if (std::find(names.begin(), names.end(), solvers[i]) == names.end()) {
-      std::string valid;
-      for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
-      throw InputError("--solvers: unknown solver '" + solvers[i] + "' (valid: " + valid + ")");
+    try {
+      solverTypes().at(solvers[i]);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("--solvers: ") + e.what());
     }
     if (std::find(solvers.begin(), solvers.begin() + i, solvers[i]) != solvers.begin() + i)
       throw InputError("--solvers: '" + solvers[i] + "' is listed twice");

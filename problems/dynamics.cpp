@@ -1,7 +1,5 @@
 #include "problems/dynamics.h"
 
-#include <stdexcept>
-
 #include "problems/analytic.h"
 #include "problems/mujoco_fd.h"
 
@@ -32,12 +30,25 @@ void DynamicsProvider::vjp(DynamicsData& data, const VecRef& x, const VecRef& u,
   out_u.noalias() = data.fu.transpose() * lambda;
 }
 
+namespace {
+template <class P>
+std::unique_ptr<DynamicsProvider> make(std::shared_ptr<const ArmModel> model) {
+  return std::make_unique<P>(std::move(model));
+}
+}  // namespace
+
+const Registry<DynamicsProviderType>& dynamicsProviders() {
+  static const Registry<DynamicsProviderType> table("dynamics provider",
+                                                    {
+                                                        {"analytic", make<AnalyticDynamics>},
+                                                        {"mujoco-fd", make<MujocoFdDynamics>},
+                                                    });
+  return table;
+}
+
 std::unique_ptr<DynamicsProvider> makeDynamicsProvider(const std::string& name,
                                                        std::shared_ptr<const ArmModel> model) {
-  if (name == "analytic") return std::make_unique<AnalyticDynamics>(std::move(model));
-  if (name == "mujoco-fd") return std::make_unique<MujocoFdDynamics>(std::move(model));
-  throw std::invalid_argument("unknown dynamics provider '" + name +
-                              "' (valid: analytic, mujoco-fd)");
+  return dynamicsProviders().at(name).make(std::move(model));
 }
 
 }  // namespace mpc

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "problems/model.h"
+#include "problems/registry.h"
 
 namespace mpc {
 
@@ -84,9 +85,18 @@ class DynamicsProvider {
   std::shared_ptr<const ArmModel> model_;
 };
 
-// "analytic" or "mujoco-fd"; throws std::invalid_argument listing the valid names.
+// One line of problems/dynamics.cpp's table.
+struct DynamicsProviderType {
+  const char* name;  // the config's `provider`
+  std::unique_ptr<DynamicsProvider> (*make)(std::shared_ptr<const ArmModel> model);
+};
+
+// "analytic" and "mujoco-fd".
+const Registry<DynamicsProviderType>& dynamicsProviders();
+
+// dynamicsProviders().at(name).make(model): throws std::invalid_argument
+// listing the valid names.
 std::unique_ptr<DynamicsProvider> makeDynamicsProvider(const std::string& name,
                                                        std::shared_ptr<const ArmModel> model);
-const char* const kDynamicsProviderNames[] = {"analytic", "mujoco-fd"};
 
 }  // namespace mpc

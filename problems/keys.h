@@ -3,10 +3,12 @@
 // terms (problems/costs/): errors name the key path, as every config error does.
 #pragma once
 
+#include <stdexcept>
 #include <string>
 
 #include "problems/dynamics.h"
 #include "problems/params.h"
+#include "problems/registry.h"
 
 namespace mpc::keys {
 
@@ -28,5 +30,18 @@ Vec vector(Params& p, const std::string& key, const Vec& fallback, int size);
 // The same with every entry >= 0 (per-entry weights); throws naming the key
 // when it is absent and fallback is empty (no default for this model).
 Vec nonNegativeVector(Params& p, const std::string& key, const Vec& fallback, int size);
+
+// The entry the key names (fallback when the key is absent); throws naming
+// the key path, with the registry's "unknown <what> 'x' (valid: ...)".
+template <class Entry>
+const Entry& oneOf(Params& p, const std::string& key, const std::string& fallback,
+                   const Registry<Entry>& registry) {
+  const std::string value = p.string(key, fallback);
+  try {
+    return registry.at(value);
+  } catch (const std::invalid_argument& e) {
+    fail(p.keyPath(key), e.what());
+  }
+}
 
 }  // namespace mpc::keys

@@ -125,7 +125,8 @@ TEST_F(Cli, ListJsonNamesSolversWithRolesTermsFamiliesAndResultKinds) {
   EXPECT_EQ(solverRoles("ipopt"), ipopt);
   EXPECT_EQ(list["tasks"], nlohmann::json({"circle", "figure_eight", "waypoints", "trajectory"}));
   EXPECT_EQ(list["providers"], nlohmann::json({"analytic", "mujoco-fd"}));
-  EXPECT_EQ(list["scenarios"].size(), std::size(kScenarioNames));
+  EXPECT_EQ(list["scenarios"],
+            nlohmann::json({"circle", "disturbance", "circle-wall", "circle-joint-limit"}));
   EXPECT_EQ(list["cost_terms"],
             nlohmann::json({"state_reg", "ee_tracking", "torque_reg", "ee_orientation"}));
   EXPECT_EQ(list["constraint_families"],

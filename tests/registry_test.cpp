@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "harness/config.h"
+#include "harness/tasks/registry.h"
+#include "problems/dynamics.h"
+#include "problems/keys.h"
 #include "solvers/registry.h"
 
 namespace mpc {
@@ -16,6 +20,42 @@ TEST(Registry, UnknownSolverListsTheValidOnes) {
     for (const std::string& name : solverNames())
       EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
   }
+}
+
+// Every list reads through Registry<Entry>: the names in table order, one error.
+TEST(Registry, EveryListNamesItsEntriesAndRejectsOthersTheSameWay) {
+  EXPECT_EQ(solverNames(), std::vector<std::string>({"agd", "agd-al", "ddp", "ddp-al", "ddp-box",
+                                                     "gd", "ipopt", "nesterov"}));
+  EXPECT_EQ(dynamicsProviders().names(), std::vector<std::string>({"analytic", "mujoco-fd"}));
+  EXPECT_EQ(taskTypes().names(),
+            std::vector<std::string>({"circle", "figure_eight", "waypoints", "trajectory"}));
+  const auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message([] { makeSolver("sqp"); }),
+            "unknown solver 'sqp' (valid: agd, agd-al, ddp, ddp-al, ddp-box, gd, ipopt, nesterov)");
+  EXPECT_EQ(message([] { makeDynamicsProvider("rk4", nullptr); }),
+            "unknown dynamics provider 'rk4' (valid: analytic, mujoco-fd)");
+  EXPECT_EQ(message([] { solverRoles("sqp"); }).rfind("unknown solver 'sqp'", 0), 0u);
+  EXPECT_EQ(message([] { scenarios().at("square"); }),
+            "unknown scenario 'square' (valid: circle, disturbance, circle-wall, "
+            "circle-joint-limit)");
+  // Read from a config key, the error names the key path.
+  const nlohmann::json doc = {{"solver", {{"name", "sqp"}}}};
+  EXPECT_EQ(message([&] {
+              Params p(doc, "");
+              Params s = p.object("solver");
+              keys::oneOf(s, "name", "agd", solverTypes());
+            }),
+            "solver.name: unknown solver 'sqp' (valid: agd, agd-al, ddp, ddp-al, ddp-box, gd, "
+            "ipopt, nesterov)");
+  Params absent(nlohmann::json::object(), "");
+  EXPECT_STREQ(keys::oneOf(absent, "provider", "mujoco-fd", dynamicsProviders()).name, "mujoco-fd");
 }
 
 TEST(Registry, EverySolversResolvedParametersAreAValidConfiguration) {

@@ -99,10 +99,9 @@ const bool registered = [] {
                                                 {"derivatives/", Work::Derivatives},
                                                 {"vjp/", Work::Products},
                                                 {"vjp_reused/", Work::ReusedProducts}};
-  for (const char* name : kDynamicsProviderNames)
+  for (const std::string& name : dynamicsProviders().names())
     for (const auto& [prefix, work] : kinds)
-      benchmark::RegisterBenchmark((prefix + std::string(name)).c_str(), perNode,
-                                   std::string(name), work);
+      benchmark::RegisterBenchmark((prefix + name).c_str(), perNode, name, work);
   return true;
 }();
 

@@ -8,12 +8,23 @@
 
 #include "harness/tasks/task.h"
 #include "problems/params.h"
+#include "problems/registry.h"
 
 namespace mpc {
 
 // The type of a task object without `task.type` (nor one in the model's defaults).
 inline const char* const kDefaultTaskType = "circle";
 
+// One line of harness/tasks/registry.cpp's table.
+struct TaskType {
+  const char* name;  // the task object's "type"
+  // Reads the type's own keys (relative file names resolve against base_dir).
+  std::unique_ptr<Task> (*parse)(Params& keys, const std::string& base_dir);
+};
+
+const Registry<TaskType>& taskTypes();
+
+// taskTypes().names().
 std::vector<std::string> taskTypeNames();
 // Reads the type's own keys from the task object (relative file names resolve
 // against base_dir); throws std::invalid_argument naming the key, or listing
