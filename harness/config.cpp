@@ -195,15 +195,9 @@ CostWeights parsePaperWeights(Params& o, const Config& c) {
   cw.state_w = keys::nonNegativeVector(w, "state_w", Vec(), 2 * nv);
   cw.torque_w = keys::nonNegativeVector(w, "torque_w", Vec::Ones(nv), nv);
   w.finish();
-  // [w, x, y, z], of unit norm within 1e-6 (then normalised to it).
-  const Vec q = vector(o, "ee_orientation_ref", Vec(), 4);
-  if (q.size() == 4) {
-    if (!(std::abs(q.norm() - 1) <= 1e-6))
-      fail(o.keyPath("ee_orientation_ref"),
-           "must be a unit quaternion [w, x, y, z] (norm within 1e-6 of 1, got " +
-               show(q.norm()) + ")");
-    cw.ee_orientation_ref = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
-  }
+  // Normalised: the key's own check leaves it within 1e-6 of unit norm.
+  if (const auto q = keys::unitQuaternion(o, "ee_orientation_ref"))
+    cw.ee_orientation_ref = q->normalized();
   cw.ee_reaching_terminal = cw.ee_reaching_terminal.value_or(10 * c.ocp.dt_s);
   cw.state_reg_terminal = cw.state_reg_terminal.value_or(cw.state_reg * c.ocp.dt_s);
   return cw;

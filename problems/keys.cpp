@@ -1,5 +1,6 @@
 #include "problems/keys.h"
 
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <sstream>
@@ -30,6 +31,15 @@ double positive(Params& p, const std::string& key, double fallback, double max) 
   if (!(x > 0 && x <= max))
     fail(p.keyPath(key), "must be in (0, " + show(max) + "] (got " + show(x) + ")");
   return x;
+}
+
+std::optional<Eigen::Quaterniond> unitQuaternion(Params& p, const std::string& key) {
+  const Vec q = vector(p, key, Vec(), 4);
+  if (q.size() == 0) return std::nullopt;
+  if (!(std::abs(q.norm() - 1) <= 1e-6))
+    fail(p.keyPath(key), "must be a unit quaternion [w, x, y, z] (norm within 1e-6 of 1, got " +
+                             show(q.norm()) + ")");
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
 }
 
 void require(Params& p, const std::string& key) {

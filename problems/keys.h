@@ -3,6 +3,8 @@
 // terms (problems/costs/): errors name the key path, as every config error does.
 #pragma once
 
+#include <Eigen/Geometry>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -30,6 +32,12 @@ Vec vector(Params& p, const std::string& key, const Vec& fallback, int size);
 // The same with every entry >= 0 (per-entry weights); throws naming the key
 // when it is absent and fallback is empty (no default for this model).
 Vec nonNegativeVector(Params& p, const std::string& key, const Vec& fallback, int size);
+
+// [w, x, y, z] of unit norm within 1e-6 (not normalised here), or nullopt
+// when the key is absent: ocp.ee_orientation_ref and the ee_orientation
+// term's reference. (A trajectory file's quaternions, printed to fewer
+// digits, are unit within 1e-3: harness/tasks/trajectory.cpp.)
+std::optional<Eigen::Quaterniond> unitQuaternion(Params& p, const std::string& key);
 
 // The entry the key names (fallback when the key is absent); throws naming
 // the key path, with the registry's "unknown <what> 'x' (valid: ...)".

@@ -58,6 +58,27 @@ TEST(Registry, EveryListNamesItsEntriesAndRejectsOthersTheSameWay) {
   EXPECT_STREQ(keys::oneOf(absent, "provider", "mujoco-fd", dynamicsProviders()).name, "mujoco-fd");
 }
 
+// One rule for both keys that take a quaternion (ocp.ee_orientation_ref and
+// an ee_orientation term's reference): unit within 1e-6, not normalised.
+TEST(Registry, AUnitQuaternionKeyIsCheckedInOnePlace) {
+  const nlohmann::json doc = {{"near", {1 + 5e-7, 0, 0, 0}}, {"far", {1, 0.01, 0, 0}}};
+  Params p(doc, "ocp");
+  EXPECT_FALSE(keys::unitQuaternion(p, "absent"));
+  const auto near = keys::unitQuaternion(p, "near");
+  ASSERT_TRUE(near);
+  EXPECT_EQ(near->w(), 1 + 5e-7);
+  try {
+    keys::unitQuaternion(p, "far");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("ocp.far: must be a unit quaternion [w, x, y, z] "
+                                          "(norm within 1e-6 of 1, got 1.00005)",
+                                          0),
+              0u)
+        << e.what();
+  }
+}
+
 TEST(Registry, EverySolversResolvedParametersAreAValidConfiguration) {
   for (const std::string& name : solverNames()) {
     const nlohmann::json p = makeSolver(name)->parameters();

@@ -13,6 +13,11 @@ CostDerivatives::CostDerivatives(int nx, int nu)
       luu(Mat::Zero(nu, nu)),
       lux(Mat::Zero(nu, nx)) {}
 
+void checkWeight(double weight, const std::string& where) {
+  if (!(std::isfinite(weight) && weight >= 0))
+    throw std::invalid_argument(where + ": weights must be finite and >= 0");
+}
+
 Cost::Cost(std::string type, std::string name, std::shared_ptr<const Residual> residual,
            double running_weight, double terminal_weight)
     : type_(std::move(type)),
@@ -20,9 +25,7 @@ Cost::Cost(std::string type, std::string name, std::shared_ptr<const Residual> r
       residual_(std::move(residual)),
       running_weight_(running_weight),
       terminal_weight_(terminal_weight) {
-  for (double w : {running_weight, terminal_weight})
-    if (!(std::isfinite(w) && w >= 0))
-      throw std::invalid_argument("ocp.costs." + name_ + ": weights must be finite and >= 0");
+  for (double w : {running_weight, terminal_weight}) checkWeight(w, "ocp.costs." + name_);
   if (!hasTerminal() && terminal_weight != 0)
     throw std::invalid_argument("ocp.costs." + name_ +
                                 ".terminal_weight: the term has no terminal part (it needs u)");

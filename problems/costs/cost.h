@@ -13,6 +13,10 @@
 
 namespace mpc {
 
+// The one rule for a cost weight, a term's or a residual's own: finite and
+// >= 0. Throws std::invalid_argument "where: weights must be finite and >= 0".
+void checkWeight(double weight, const std::string& where);
+
 // One node's state of one term: its weight there and its residual's data
 // (with the node's target, where the residual has one).
 struct CostData {

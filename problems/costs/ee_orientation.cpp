@@ -94,14 +94,7 @@ nlohmann::json EeOrientation::keys() const {
 }
 
 std::shared_ptr<const Residual> makeEeOrientation(Params& keys, const TermContext& context) {
-  // [w, x, y, z], of unit norm within 1e-6 (then normalised to it).
-  const Vec q = keys::vector(keys, "reference", Vec(), 4);
-  if (q.size() == 0) return std::make_shared<EeOrientation>(context, std::nullopt);
-  if (!(std::abs(q.norm() - 1) <= 1e-6))
-    keys::fail(keys.keyPath("reference"),
-               "must be a unit quaternion [w, x, y, z] (norm within 1e-6 of 1, got " +
-                   keys::show(q.norm()) + ")");
-  return std::make_shared<EeOrientation>(context, Eigen::Quaterniond(q[0], q[1], q[2], q[3]));
+  return std::make_shared<EeOrientation>(context, keys::unitQuaternion(keys, "reference"));
 }
 
 void EeOrientation::calc(ResidualData& data, const NodePoint& p) const {

@@ -4,15 +4,15 @@
 #include <limits>
 #include <stdexcept>
 
+#include "problems/costs/cost.h"
+
 namespace mpc {
 
 EePosition::EePosition(double reaching_weight, double reaching_terminal_weight)
     : Residual(3, kNeedsSitePosition),
       reaching_(reaching_weight),
       reaching_terminal_(reaching_terminal_weight) {
-  for (double w : {reaching_weight, reaching_terminal_weight})
-    if (!(std::isfinite(w) && w >= 0))
-      throw std::invalid_argument("ee_position: reaching weights must be finite and >= 0");
+  for (double w : {reaching_weight, reaching_terminal_weight}) checkWeight(w, "ee_position: reaching");
 }
 
 std::unique_ptr<ResidualData> EePosition::createData() const { return std::make_unique<Data>(); }

@@ -22,9 +22,7 @@ std::vector<Cost> paperTerms(const CostWeights& w, const TermContext& context) {
   if (state_w.size() != 2 * nv) throw std::invalid_argument("ocp.weights.state_w needs nx entries");
   if (torque_w.size() != nv) throw std::invalid_argument("ocp.weights.torque_w needs nu entries");
   const double reaching_terminal = w.ee_reaching_terminal.value_or(10 * dt);
-  for (double v : {w.ee_reaching, reaching_terminal})
-    if (!(std::isfinite(v) && v >= 0))
-      throw std::invalid_argument("ocp.weights: weights must be finite and >= 0");
+  for (double v : {w.ee_reaching, reaching_terminal}) checkWeight(v, "ocp.weights");
 
   std::vector<Cost> terms;
   terms.emplace_back("state_reg", "state_reg",
@@ -39,8 +37,8 @@ std::vector<Cost> paperTerms(const CostWeights& w, const TermContext& context) {
     terms.emplace_back("ee_orientation", "ee_orientation",
                        std::make_shared<EeOrientation>(context, w.ee_orientation_ref),
                        w.ee_orientation, w.ee_orientation);
-  else if (w.ee_orientation < 0)
-    throw std::invalid_argument("ocp.weights.ee_orientation: weights must be finite and >= 0");
+  else
+    checkWeight(w.ee_orientation, "ocp.weights.ee_orientation");
   return terms;
 }
 
