@@ -366,7 +366,7 @@ Simulation simulate(const Config& c, const SimulationRequest& request) {
 
 RunResult runClosedLoop(const Config& c, const RunOptions& options) {
   Stopwatch wall;
-  const std::string label = c.scenario + "/" + c.solver.name;
+  const std::string label = runLabel(c);
   const double plant_dt = c.arm->mj()->opt.timestep;
   SimulationRequest request;
   request.progress = options.progress;
@@ -401,6 +401,8 @@ RunResult runClosedLoop(const Config& c, const RunOptions& options) {
   run.metrics.update({{"status", sim.diverged ? "diverged" : "ok"},
                       {"solver", c.solver.name},
                       {"scenario", c.scenario},
+                      {"run", runIdentity(c)},
+                      {"run_label", label},
                       {"cycles", sim.records.size()},
                       {"plant_timestep_s", plant_dt},
                       {"config", toJson(c)},
@@ -428,7 +430,7 @@ RunResult runClosedLoop(const Config& c, const RunOptions& options) {
 LoopOutcome runLoop(const Config& c, const RunOptions& options) {
   SimulationRequest request;
   request.progress = options.progress;
-  request.label = c.scenario + "/" + c.solver.name;
+  request.label = runLabel(c);
   request.keep_records = false;
   request.on_cycle = options.on_cycle;
   Simulation sim = simulate(c, request);

@@ -55,8 +55,7 @@ std::string runSummary(const RunOutput& run) {
     std::snprintf(buffer, sizeof buffer, "%.4g", v.get<double>());
     return std::string(buffer);
   };
-  std::string line = m["scenario"].get<std::string>() + "/" + m["solver"].get<std::string>() +
-                     ": " + m["status"].get<std::string>();
+  std::string line = m["run_label"].get<std::string>() + ": " + m["status"].get<std::string>();
   if (m.contains("diverged_at_cycle"))
     line += " at cycle " + std::to_string(m["diverged_at_cycle"].get<long>());
   return line + ", tracking rms " + show(m["tracking_error_mm"]["rms"]) + " mm, solve mean " +

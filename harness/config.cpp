@@ -10,6 +10,7 @@
 #include "problems/keys.h"
 #include "harness/model_defaults.h"
 #include "harness/plant.h"
+#include "problems/constraints/constraint_set.h"
 #include "problems/constraints/state_bounds.h"
 #include "problems/costs/terms.h"
 #include "problems/params.h"
@@ -525,6 +526,34 @@ const Registry<ScenarioType>& scenarios() {
                       {"circle-joint-limit", "nothing: its config holds the joint limit"},
                   });
   return table;
+}
+
+nlohmann::json runIdentity(const Config& c) {
+  const BudgetConfig& b = c.solver.budget;
+  std::string budget = std::to_string(b.iterations) + " it";
+  if (b.mode == BudgetMode::WallClock) budget = show(b.wall_us) + " us";
+  if (b.mode == BudgetMode::EqualCompute) budget = show(b.wall_us) + " us equal compute";
+  const bool constrained =
+      c.ocp.control_bounds.enabled() || !ConstraintSet(c.ocp.constraints, c.arm->nv()).empty();
+  return {{"model", std::filesystem::path(c.model).stem().string()},
+          {"task", c.task.type},
+          {"solver", c.solver.name},
+          {"budget", budget},
+          {"pushes", c.disturbance.pushes.size()},
+          {"constrained", constrained},
+          {"label", c.label}};
+}
+
+std::string runLabel(const Config& c) {
+  const nlohmann::json id = runIdentity(c);
+  std::string line;
+  for (const char* key : {"model", "task", "solver", "budget"})
+    line += (line.empty() ? "" : " ") + id[key].get<std::string>();
+  if (const size_t pushes = id["pushes"]; pushes > 0)
+    line += ", " + std::to_string(pushes) + (pushes == 1 ? " push" : " pushes");
+  if (id["constrained"].get<bool>()) line += ", constrained";
+  if (!c.label.empty()) line += " [" + c.label + "]";
+  return line;
 }
 
 const char* toString(BudgetMode mode) { return kBudgetModes[static_cast<int>(mode)]; }

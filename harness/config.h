@@ -140,6 +140,14 @@ Config parseConfig(const nlohmann::json& doc, const std::string& base_dir);
 
 // The resolved config, every default filled in; parseConfig accepts it back.
 nlohmann::json toJson(const Config& config);
+// What a run runs, its identity in the metrics ("run"): the model file's stem,
+// the task type, the solver, the budget ("8 it", "1000 us", "1000 us equal
+// compute"), the pushes, whether any constraint family is on, and the label.
+nlohmann::json runIdentity(const Config& config);
+// The identity in one line, as progress lines and summaries print a run:
+// "panda figure_eight agd 8 it", then ", 4 pushes", ", constrained" and
+// " [label]" when they apply.
+std::string runLabel(const Config& config);
 
 // Applies "key.path=value" to doc: value is JSON, or a plain string when it is
 // not valid JSON. Creates missing objects on the path; returns the key path.

@@ -146,6 +146,8 @@ std::string soakCommand(const std::string& config_path, std::vector<std::string>
   const LoopOutcome loop = runLoop(c, options);
   nlohmann::json result = {{"solver", c.solver.name},
                            {"scenario", c.scenario},
+                           {"run", runIdentity(c)},
+                           {"run_label", runLabel(c)},
                            {"status", loop.diverged ? "diverged" : "ok"},
                            {"cycles", loop.cycles},
                            {"plant_timestep_s", dt},
@@ -166,7 +168,7 @@ std::string soakCommand(const std::string& config_path, std::vector<std::string>
     result["divergence"] = loop.cause;
   }
   writeFilesAtomically({{out, stampResult(result, "soak").dump(2) + "\n"}});
-  return c.scenario + "/" + c.solver.name + ": " + result["status"].get<std::string>() + ", " +
+  return runLabel(c) + ": " + result["status"].get<std::string>() + ", " +
          std::to_string(loop.cycles) + " cycles, " + std::to_string(c.disturbance.pushes.size()) +
          " pushes, " + std::to_string(sampler.samples().size()) + " samples -> " + out;
 }

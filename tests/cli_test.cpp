@@ -173,6 +173,12 @@ TEST_F(Cli, SetOverridesReachTheRunAndItsFiles) {
   const auto m = nlohmann::json::parse(slurp(out));
   EXPECT_EQ(m["status"], "ok");
   EXPECT_EQ(m["solver"], "gd");
+  // The run's name is what it runs, and its summary line says it.
+  EXPECT_EQ(m["run_label"], "iiwa14_authors circle gd 3 it");
+  EXPECT_EQ(m["run"]["solver"], "gd");
+  EXPECT_EQ(m["run"]["budget"], "3 it");
+  EXPECT_EQ(m["scenario"], "circle");
+  EXPECT_EQ(r.out.rfind("iiwa14_authors circle gd 3 it: ok, tracking rms ", 0), 0u) << r.out;
   EXPECT_EQ(m["config"]["solver"]["name"], "gd");
   EXPECT_EQ(m["config"]["task"]["center_m"], nlohmann::json({0.5, 0, 0.3}));
   EXPECT_EQ(m["iterations_per_cycle"]["mean"], 3.0);

@@ -65,6 +65,27 @@ TEST(Config, OrientationReferenceIsAUnitQuaternionWithinItsTolerance) {
   }
 }
 
+TEST(Config, ARunIsNamedByWhatItRunsNotByItsScenario) {
+  // The Panda's config says scenario "circle"; the run is a figure eight.
+  const Config panda = loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/panda.json",
+                                  {"task.type=figure_eight"});
+  EXPECT_EQ(panda.scenario, "circle");
+  EXPECT_EQ(runLabel(panda), "panda figure_eight agd 8 it");
+  const nlohmann::json id = runIdentity(panda);
+  EXPECT_EQ(id["model"], "panda");
+  EXPECT_EQ(id["task"], "figure_eight");
+  EXPECT_EQ(id["pushes"], 0);
+  EXPECT_EQ(id["constrained"], false);
+  EXPECT_EQ(runLabel(loadConfig(kDisturbance, {"solver.name=ddp", "solver.budget.iterations=2"})),
+            "iiwa14_authors circle ddp 2 it, 4 pushes");
+  EXPECT_EQ(runLabel(loadConfig(kCircle, {"solver.budget.mode=wall_clock",
+                                          "solver.budget.wall_us=500", "label=slow"})),
+            "iiwa14_authors circle agd 500 us [slow]");
+  EXPECT_EQ(runLabel(loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/circle-wall.json",
+                                {"solver.name=agd-al"})),
+            "iiwa14_authors circle agd-al 8 it, constrained");
+}
+
 TEST(Config, ResolvedConfigParsesBackToItself) {
   const nlohmann::json resolved =
       toJson(loadConfig(kDisturbance, {"solver.budget.mode=wall_clock", "ocp.horizon=7"}));
