@@ -55,8 +55,7 @@ std::string runSummary(const RunOutput& run) {
     std::snprintf(buffer, sizeof buffer, "%.4g", v.get<double>());
     return std::string(buffer);
   };
-  std::string line = m["scenario"].get<std::string>() + "/" + m["solver"].get<std::string>() +
-                     ": " + m["status"].get<std::string>();
+  std::string line = m["run_label"].get<std::string>() + ": " + m["status"].get<std::string>();
   if (m.contains("diverged_at_cycle"))
     line += " at cycle " + std::to_string(m["diverged_at_cycle"].get<long>());
   return line + ", tracking rms " + show(m["tracking_error_mm"]["rms"]) + " mm, solve mean " +
@@ -104,7 +103,8 @@ std::string joined(const std::vector<std::string>& names) {
 
 nlohmann::json listJson() {
   nlohmann::json solvers = nlohmann::json::array();
-  for (const auto& n : solverNames()) solvers.push_back({{"name", n}, {"roles", solverRoles(n)}});
+  for (const SolverType& s : solverTypes().entries())
+    solvers.push_back({{"name", s.name}, {"roles", s.roles}});
   // The constraint families are the keys of the resolved config's
   // constraints section, as every run's metrics file holds it.
   const nlohmann::json config =
@@ -114,11 +114,9 @@ nlohmann::json listJson() {
   nlohmann::json kinds = nlohmann::json::object();
   for (const auto& [kind, schema] : kResultSchemas) kinds[kind] = schema;
   return {{"solvers", solvers},
-          {"scenarios", std::vector<std::string>(std::begin(kScenarioNames),
-                                                 std::end(kScenarioNames))},
-          {"tasks", taskTypeNames()},
-          {"providers", std::vector<std::string>(std::begin(kDynamicsProviderNames),
-                                                 std::end(kDynamicsProviderNames))},
+          {"scenarios", scenarios().names()},
+          {"tasks", taskTypes().names()},
+          {"providers", dynamicsProviders().names()},
           {"cost_terms", costTermsJson()},
           {"constraint_families", families},
           {"models", modelNames()},

@@ -165,9 +165,10 @@ void parseModel(Params& p, const std::string& base_dir, Config& c) {
     fail(p.keyPath("model"), e.what());
   }
   parsePlant(p, base_dir, c);
-  c.provider = oneOf(p, "provider", c.provider, kDynamicsProviderNames, "dynamics provider");
+  const DynamicsProviderType& provider = keys::oneOf(p, "provider", c.provider, dynamicsProviders());
+  c.provider = provider.name;
   try {
-    c.dynamics = makeDynamicsProvider(c.provider, c.arm);
+    c.dynamics = provider.make(c.arm);
   } catch (const std::exception& e) {
     fail(p.keyPath("provider"), e.what());
   }
@@ -193,15 +194,9 @@ CostWeights parsePaperWeights(Params& o, const Config& c) {
   cw.state_w = keys::nonNegativeVector(w, "state_w", Vec(), 2 * nv);
   cw.torque_w = keys::nonNegativeVector(w, "torque_w", Vec::Ones(nv), nv);
   w.finish();
-  // [w, x, y, z], of unit norm within 1e-6 (then normalised to it).
-  const Vec q = vector(o, "ee_orientation_ref", Vec(), 4);
-  if (q.size() == 4) {
-    if (!(std::abs(q.norm() - 1) <= 1e-6))
-      fail(o.keyPath("ee_orientation_ref"),
-           "must be a unit quaternion [w, x, y, z] (norm within 1e-6 of 1, got " +
-               show(q.norm()) + ")");
-    cw.ee_orientation_ref = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
-  }
+  // Normalised: the key's own check leaves it within 1e-6 of unit norm.
+  if (const auto q = keys::unitQuaternion(o, "ee_orientation_ref"))
+    cw.ee_orientation_ref = q->normalized();
   cw.ee_reaching_terminal = cw.ee_reaching_terminal.value_or(10 * c.ocp.dt_s);
   cw.state_reg_terminal = cw.state_reg_terminal.value_or(cw.state_reg * c.ocp.dt_s);
   return cw;
@@ -399,13 +394,7 @@ void parseDisturbance(Params& p, Config& c) {
 void parseSolver(Params& p, Config& c) {
   Params s = p.object("solver");
   SolverConfig& sc = c.solver;
-  sc.name = s.string("name", sc.name);
-  const auto names = solverNames();
-  if (std::find(names.begin(), names.end(), sc.name) == names.end()) {
-    std::string valid;
-    for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
-    fail(s.keyPath("name"), "unknown solver '" + sc.name + "' (valid: " + valid + ")");
-  }
+  sc.name = keys::oneOf(s, "name", sc.name, solverTypes()).name;
   const nlohmann::json& params = s.raw("params");
   if (!params.is_null() && !params.is_object())
     fail(s.keyPath("params"), "must be an object (got " + params.dump() + ")");
@@ -432,6 +421,45 @@ void parseSolver(Params& p, Config& c) {
 
 }  // namespace
 
+const Registry<ScenarioType>& scenarios() {
+  static const Registry<ScenarioType> table(
+      "scenario", {
+                      {"circle", "the paper's circle: a config with pushes is rejected"},
+                      {"disturbance", "the circle with defaultPushes() unless disturbance.pushes"},
+                      {"circle-wall", "nothing: its config holds the wall"},
+                      {"circle-joint-limit", "nothing: its config holds the joint limit"},
+                  });
+  return table;
+}
+
+nlohmann::json runIdentity(const Config& c) {
+  const BudgetConfig& b = c.solver.budget;
+  std::string budget = std::to_string(b.iterations) + " it";
+  if (b.mode == BudgetMode::WallClock) budget = show(b.wall_us) + " us";
+  if (b.mode == BudgetMode::EqualCompute) budget = show(b.wall_us) + " us equal compute";
+  const bool constrained =
+      c.ocp.control_bounds.enabled() || !ConstraintSet(c.ocp.constraints, c.arm->nv()).empty();
+  return {{"model", std::filesystem::path(c.model).stem().string()},
+          {"task", c.task.type},
+          {"solver", c.solver.name},
+          {"budget", budget},
+          {"pushes", c.disturbance.pushes.size()},
+          {"constrained", constrained},
+          {"label", c.label}};
+}
+
+std::string runLabel(const Config& c) {
+  const nlohmann::json id = runIdentity(c);
+  std::string line;
+  for (const char* key : {"model", "task", "solver", "budget"})
+    line += (line.empty() ? "" : " ") + id[key].get<std::string>();
+  if (const size_t pushes = id["pushes"]; pushes > 0)
+    line += ", " + std::to_string(pushes) + (pushes == 1 ? " push" : " pushes");
+  if (id["constrained"].get<bool>()) line += ", constrained";
+  if (!c.label.empty()) line += " [" + c.label + "]";
+  return line;
+}
+
 const char* toString(BudgetMode mode) { return kBudgetModes[static_cast<int>(mode)]; }
 const char* toString(Schedule schedule) { return kSchedules[static_cast<int>(schedule)]; }
 
@@ -457,7 +485,7 @@ Config parseConfig(const nlohmann::json& config_doc, const std::string& base_dir
     Params p(doc, "");
     Config c;
     c.label = p.string("label", c.label);
-    c.scenario = oneOf(p, "scenario", c.scenario, kScenarioNames, "scenario");
+    c.scenario = keys::oneOf(p, "scenario", c.scenario, scenarios()).name;
     c.duration_s = positive(p, "duration_s", c.duration_s, 3600);
     parseModel(p, base_dir, c);
     parseInitialQ(p, c);

@@ -14,6 +14,7 @@
 
 #include "harness/tasks/registry.h"
 #include "problems/ocp.h"
+#include "problems/registry.h"
 
 namespace mpc {
 
@@ -24,9 +25,15 @@ class InputError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-// The constrained circles are the circle with constraints (their configs).
-const char* const kScenarioNames[] = {"circle", "disturbance", "circle-wall",
-                                      "circle-joint-limit"};
+// The config's `scenario`: what it selects beyond the config's own keys. It
+// names the study section a run belongs to (REPORT.md groups by it), not the
+// run: a run's label is runLabel(). The constrained circles are the circle
+// with constraints (their configs).
+struct ScenarioType {
+  const char* name;
+  const char* selects;  // one line: what the name changes
+};
+const Registry<ScenarioType>& scenarios();
 
 // How the nodes get their targets and tracking weights (harness/scenario.h):
 // by the cycle's phase with the terminal node at running node N-1's target
@@ -133,6 +140,14 @@ Config parseConfig(const nlohmann::json& doc, const std::string& base_dir);
 
 // The resolved config, every default filled in; parseConfig accepts it back.
 nlohmann::json toJson(const Config& config);
+// What a run runs, its identity in the metrics ("run"): the model file's stem,
+// the task type, the solver, the budget ("8 it", "1000 us", "1000 us equal
+// compute"), the pushes, whether any constraint family is on, and the label.
+nlohmann::json runIdentity(const Config& config);
+// The identity in one line, as progress lines and summaries print a run:
+// "panda figure_eight agd 8 it", then ", 4 pushes", ", constrained" and
+// " [label]" when they apply.
+std::string runLabel(const Config& config);
 
 // Applies "key.path=value" to doc: value is JSON, or a plain string when it is
 // not valid JSON. Creates missing objects on the path; returns the key path.

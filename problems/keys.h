@@ -3,10 +3,14 @@
 // terms (problems/costs/): errors name the key path, as every config error does.
 #pragma once
 
+#include <Eigen/Geometry>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "problems/dynamics.h"
 #include "problems/params.h"
+#include "problems/registry.h"
 
 namespace mpc::keys {
 
@@ -28,5 +32,24 @@ Vec vector(Params& p, const std::string& key, const Vec& fallback, int size);
 // The same with every entry >= 0 (per-entry weights); throws naming the key
 // when it is absent and fallback is empty (no default for this model).
 Vec nonNegativeVector(Params& p, const std::string& key, const Vec& fallback, int size);
+
+// [w, x, y, z] of unit norm within 1e-6 (not normalised here), or nullopt
+// when the key is absent: ocp.ee_orientation_ref and the ee_orientation
+// term's reference. (A trajectory file's quaternions, printed to fewer
+// digits, are unit within 1e-3: harness/tasks/trajectory.cpp.)
+std::optional<Eigen::Quaterniond> unitQuaternion(Params& p, const std::string& key);
+
+// The entry the key names (fallback when the key is absent); throws naming
+// the key path, with the registry's "unknown <what> 'x' (valid: ...)".
+template <class Entry>
+const Entry& oneOf(Params& p, const std::string& key, const std::string& fallback,
+                   const Registry<Entry>& registry) {
+  const std::string value = p.string(key, fallback);
+  try {
+    return registry.at(value);
+  } catch (const std::invalid_argument& e) {
+    fail(p.keyPath(key), e.what());
+  }
+}
 
 }  // namespace mpc::keys
