@@ -37,7 +37,8 @@ struct ProblemTimings {
   std::vector<std::vector<double>> small_us, large_us;
   int skipped = 0;             // problems with a timed solve that stopped before its count
   bool skipped_diverged = false;  // one of those solves diverged
-  std::string skipped_reason;  // the first of those solves, e.g. "diverged after 3 of 20 iterations"
+  // The first of those solves, e.g. "diverged after 3 of 20 iterations".
+  std::string skipped_reason;
 };
 
 // Each timed solve runs from a reset solver state and the problem's warm

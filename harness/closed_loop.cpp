@@ -177,9 +177,9 @@ class Loop {
     Sensor sensor(c_.plant, x_);
     Actuator actuator(c_.plant, controller_.delivered().cwiseMax(lower_).cwiseMin(upper_), lower_,
                       upper_);
-    reserve();
     const double dt = m_->opt.timestep;
     const long cycles = cycleCount(c_.duration_s, dt);
+    reserve(cycles);
     for (long i = 0; i < cycles && !sim_.diverged; ++i) {
       const double t = i * dt;
       const Vec& measured = sense(sensor);
@@ -251,8 +251,7 @@ class Loop {
     sim_.budget["deadline_us"] = controller_.deadlineUs();
   }
 
-  void reserve() {
-    const long cycles = cycleCount(c_.duration_s, m_->opt.timestep);
+  void reserve(long cycles) {
     if (request_.keep_records) {
       sim_.records.reserve(cycles);
       sim_.torques_nm.reserve(cycles * nv_);

@@ -165,7 +165,8 @@ void parseModel(Params& p, const std::string& base_dir, Config& c) {
     fail(p.keyPath("model"), e.what());
   }
   parsePlant(p, base_dir, c);
-  const DynamicsProviderType& provider = keys::oneOf(p, "provider", c.provider, dynamicsProviders());
+  const DynamicsProviderType& provider =
+      keys::oneOf(p, "provider", c.provider, dynamicsProviders());
   c.provider = provider.name;
   try {
     c.dynamics = provider.make(c.arm);
@@ -223,8 +224,9 @@ std::vector<Cost> parseCostList(Params& o, const Config& c) {
          "with ocp.costs, it is the ee_orientation entry's reference");
   const nlohmann::json& list = o.raw("costs");
   if (!list.is_array())
-    fail(o.keyPath("costs"), "must be an array of terms, each {\"type\": ..., \"weight\": ...} (got " +
-                                 list.dump() + ")");
+    fail(o.keyPath("costs"),
+         "must be an array of terms, each {\"type\": ..., \"weight\": ...} (got " + list.dump() +
+             ")");
   const TermContext context{*c.dynamics, c.ocp.x_ref, c.ocp.dt_s, state_w, torque_w};
   std::vector<Cost> terms;
   for (size_t i = 0; i < list.size(); ++i) {
@@ -353,7 +355,8 @@ void parseDisturbance(Params& p, Config& c) {
   DisturbanceConfig& dist = c.disturbance;
   // Without a default of the model's, the pushes act where the tracked site is.
   const mjModel* ocp_model = c.arm->mj();
-  const char* site_body = mj_id2name(ocp_model, mjOBJ_BODY, ocp_model->site_bodyid[c.arm->eeSite()]);
+  const char* site_body =
+      mj_id2name(ocp_model, mjOBJ_BODY, ocp_model->site_bodyid[c.arm->eeSite()]);
   dist.body = d.string("body", site_body ? site_body : "");
   // The plant is what is pushed.
   const int body = mj_name2id(c.plant_arm->mj(), mjOBJ_BODY, dist.body.c_str());

@@ -14,8 +14,8 @@
 // Inequality constraints g(x_k) <= 0 on nodes 1..N ride along as constraints()
 // (problems/constraints/): the OCP's cost ignores them; the solvers that
 // handle them (agd-al, ddp-al, ipopt) read them, a penalty on them entering
-// the gradients as an ObjectiveExtension (problems/objective.h). Control bounds are controlBounds() (ddp-box, agd's
-// projection, ipopt).
+// the gradients as an ObjectiveExtension (problems/objective.h). Control
+// bounds are controlBounds() (ddp-box, agd's projection, ipopt).
 #pragma once
 
 #include <memory>

@@ -28,7 +28,9 @@ const Registry<SolverType>& solverTypes() {
           {"ddp-al", {"handles_constraints", "handles_control_bounds"}, make<DdpAlSolver>},
           {"ddp-box", {"handles_control_bounds"}, make<DdpBoxSolver>},
           {"gd", {}, make<GdSolver>},
-          {"ipopt", {"reference", "handles_constraints", "handles_control_bounds"}, make<IpoptSolver>},
+          {"ipopt",
+           {"reference", "handles_constraints", "handles_control_bounds"},
+           make<IpoptSolver>},
           {"nesterov", {}, make<NesterovSolver>},
       });
   return table;

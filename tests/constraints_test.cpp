@@ -175,7 +175,8 @@ TEST(Constraints, OcpGradientHookAddsTheConstraintsGradient) {
   OcpSettings settings;
   settings.constraints = allFamilies(*test::arm()).families();
   Ocp ocp(makeDynamicsProvider("analytic", test::arm()), settings);
-  for (int k = 0; k <= ocp.horizon(); ++k) test::setTarget(ocp, k, test::circleTarget(2.0 + k * ocp.dt()));
+  for (int k = 0; k <= ocp.horizon(); ++k)
+    test::setTarget(ocp, k, test::circleTarget(2.0 + k * ocp.dt()));
   Trajectory t = test::gravityGuess(ocp);
   std::mt19937 rng(5);
   for (Vec& u : t.us) u += 0.05 * test::randomTorque(rng, *test::arm());

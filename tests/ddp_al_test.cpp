@@ -47,7 +47,8 @@ TEST(DdpAl, WithAnInactiveConstraintItsIteratesAreDdpBoxs) {
 // new solver's does (its multipliers and the Jacobian's columns are the
 // iiwa's otherwise).
 TEST(DdpAl, AnotherModelsProblemWithTheSameRowsStartsAfresh) {
-  const std::string plane = "constraints.ee_half_spaces=[{\"normal\": [0, 0, 1], \"offset_m\": -10}]";
+  const std::string plane =
+      "constraints.ee_half_spaces=[{\"normal\": [0, 0, 1], \"offset_m\": -10}]";
   OpenLoopProblem iiwa = openLoopProblem(loadConfig(test::kWall, {plane}));
   OpenLoopProblem ur5e = openLoopProblem(
       loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/ur5e.json", {plane}));

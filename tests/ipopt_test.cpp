@@ -20,7 +20,8 @@ mpc::Ocp circleOcp(std::shared_ptr<const mpc::ArmModel> model = mpc::test::arm()
   settings.horizon = horizon;
   settings.dt_s = dt_s;
   mpc::Ocp ocp(mpc::makeDynamicsProvider("analytic", std::move(model)), settings);
-  for (int k = 0; k <= horizon; ++k) mpc::test::setTarget(ocp, k, mpc::test::circleTarget(2.5 + k * dt_s));
+  for (int k = 0; k <= horizon; ++k)
+    mpc::test::setTarget(ocp, k, mpc::test::circleTarget(2.5 + k * dt_s));
   return ocp;
 }
 
@@ -114,7 +115,8 @@ mpc::Ocp boundedOcp(double limit) {
   settings.control_bounds = {mpc::Vec::Constant(ocp.nu(), -limit),
                              mpc::Vec::Constant(ocp.nu(), limit)};
   mpc::Ocp bounded(mpc::makeDynamicsProvider("analytic", mpc::test::arm()), settings);
-  for (int k = 0; k <= ocp.horizon(); ++k) mpc::test::setTarget(bounded, k, mpc::test::target(ocp, k));
+  for (int k = 0; k <= ocp.horizon(); ++k)
+    mpc::test::setTarget(bounded, k, mpc::test::target(ocp, k));
   return bounded;
 }
 

@@ -169,7 +169,8 @@ TEST(Ocp, EachCostTermsAdjointGradientMatchesFiniteDifferencesOnItsOwn) {
         w.state_reg_terminal = 0.0;
       }
       if (term != Torque) w.torque_reg = 0;
-      std::shared_ptr<const DynamicsProvider> dynamics = makeDynamicsProvider(provider, test::arm());
+      std::shared_ptr<const DynamicsProvider> dynamics =
+          makeDynamicsProvider(provider, test::arm());
       Ocp ocp(dynamics, test::paperSettings(*dynamics, w, 10, 0.02));
       for (int k = 0; k <= ocp.horizon(); ++k)
         test::setTarget(ocp, k, test::circleTarget(2.0 + k * 0.02));

@@ -18,7 +18,8 @@ namespace {
 // its products against the dense Jacobians, at random states and torques.
 // Run over the registry, so that a new term type is checked by being listed.
 void expectDerivativesMatch(const TermType& type, const std::string& model) {
-  const auto arm = ArmModel::load(std::string(MPC_SOURCE_DIR) + "/problems/models/" + model + ".xml");
+  const auto arm =
+      ArmModel::load(std::string(MPC_SOURCE_DIR) + "/problems/models/" + model + ".xml");
   const auto provider = makeDynamicsProvider("analytic", arm);
   const int nv = arm->nv(), nx = 2 * nv;
   std::mt19937 rng(31);
@@ -70,7 +71,9 @@ void expectDerivativesMatch(const TermType& type, const std::string& model) {
     EXPECT_LT((lu - c * ru.transpose() * g).norm(), 1e-12 * (1 + lu.norm())) << what;
     // The Gauss-Newton blocks are c R^T R.
     residual->addGaussNewton(*data, p, c, out);
-    auto close = [&](const Mat& a, const Mat& b) { return (a - b).norm() <= 1e-12 * (1 + b.norm()); };
+    auto close = [&](const Mat& a, const Mat& b) {
+      return (a - b).norm() <= 1e-12 * (1 + b.norm());
+    };
     EXPECT_TRUE(close(out.lxx, c * rx.transpose() * rx)) << what << ": lxx";
     EXPECT_TRUE(close(out.luu, c * ru.transpose() * ru)) << what << ": luu";
     EXPECT_TRUE(close(out.lux, c * ru.transpose() * rx)) << what << ": lux";
@@ -167,8 +170,9 @@ TEST(Terms, BadListsNameTheEntryAndTheKey) {
             "torque_reg, ee_orientation, joint_velocity)");
   EXPECT_NE(error(circleWithList({state, {{"weight", 1}}})).find("ocp.costs[1].type: missing"),
             std::string::npos);
-  EXPECT_EQ(error(circleWithList({state, state})),
-            "ocp.costs[1].name: 'state_reg' is the name of ocp.costs[0] too (names must be unique)");
+  EXPECT_EQ(
+      error(circleWithList({state, state})),
+      "ocp.costs[1].name: 'state_reg' is the name of ocp.costs[0] too (names must be unique)");
   EXPECT_EQ(error(circleWithList({{{"type", "torque_reg"}, {"terminal_weight", 1}}})),
             "ocp.costs[0].terminal_weight: must be 0 (the term needs u: it has no terminal part)");
   EXPECT_EQ(error(circleWithList({{{"type", "state_reg"}, {"state_W", 1}}})),

@@ -99,9 +99,8 @@ TrajectoryTask::TrajectoryTask(std::string path, TrajectoryFile file)
 
 size_t TrajectoryTask::segment(double s, double& fraction) const {
   const std::vector<TrajectorySample>& v = file_.samples;
-  const auto next = std::upper_bound(v.begin(), v.end(), s, [](double t, const TrajectorySample& x) {
-    return t < x.t_s;
-  });
+  const auto next = std::upper_bound(v.begin(), v.end(), s,
+                                     [](double t, const TrajectorySample& x) { return t < x.t_s; });
   fraction = 0;
   if (next == v.begin()) return 0;
   const size_t i = static_cast<size_t>(next - v.begin()) - 1;

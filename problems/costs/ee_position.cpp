@@ -12,7 +12,8 @@ EePosition::EePosition(double reaching_weight, double reaching_terminal_weight)
     : Residual(3, kNeedsSitePosition),
       reaching_(reaching_weight),
       reaching_terminal_(reaching_terminal_weight) {
-  for (double w : {reaching_weight, reaching_terminal_weight}) checkWeight(w, "ee_position: reaching");
+  for (double w : {reaching_weight, reaching_terminal_weight})
+    checkWeight(w, "ee_position: reaching");
 }
 
 std::unique_ptr<ResidualData> EePosition::createData() const { return std::make_unique<Data>(); }

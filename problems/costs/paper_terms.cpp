@@ -22,7 +22,6 @@ std::vector<Cost> paperTerms(const CostWeights& w, const TermContext& context) {
   if (state_w.size() != 2 * nv) throw std::invalid_argument("ocp.weights.state_w needs nx entries");
   if (torque_w.size() != nv) throw std::invalid_argument("ocp.weights.torque_w needs nu entries");
   const double reaching_terminal = w.ee_reaching_terminal.value_or(10 * dt);
-  for (double v : {w.ee_reaching, reaching_terminal}) checkWeight(v, "ocp.weights");
 
   std::vector<Cost> terms;
   terms.emplace_back("state_reg", "state_reg",
@@ -33,12 +32,11 @@ std::vector<Cost> paperTerms(const CostWeights& w, const TermContext& context) {
                      w.ee_tracking_terminal);
   terms.emplace_back("torque_reg", "torque_reg", std::make_shared<TorqueRegularisation>(torque_w),
                      w.torque_reg, 0.0);
-  if (w.ee_orientation > 0 || !std::isfinite(w.ee_orientation))
+  checkWeight(w.ee_orientation, "ocp.weights.ee_orientation");
+  if (w.ee_orientation > 0)
     terms.emplace_back("ee_orientation", "ee_orientation",
                        std::make_shared<EeOrientation>(context, w.ee_orientation_ref),
                        w.ee_orientation, w.ee_orientation);
-  else
-    checkWeight(w.ee_orientation, "ocp.weights.ee_orientation");
   return terms;
 }
 

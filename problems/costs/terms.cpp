@@ -10,6 +10,7 @@
 #include "problems/costs/joint_velocity.h"
 #include "problems/costs/state_regularisation.h"
 #include "problems/costs/torque_regularisation.h"
+#include "problems/keys.h"
 
 namespace mpc {
 
@@ -34,22 +35,18 @@ Cost parseTerm(Params& entry, const TermContext& context) {
   if (!entry.has("type"))
     throw std::invalid_argument(entry.keyPath("type") + ": missing (one of " +
                                 termTypes().joinedNames() + ")");
-  const std::string type = entry.string("type", "");
-  const TermType* t = termTypes().find(type);
-  if (!t)
-    throw std::invalid_argument(entry.keyPath("type") + ": unknown cost term type '" + type +
-                                "' (valid: " + termTypes().joinedNames() + ")");
+  const TermType& t = keys::oneOf(entry, "type", "", termTypes());
   const double inf = std::numeric_limits<double>::infinity();
-  const std::string name = entry.string("name", t->default_name);
+  const std::string name = entry.string("name", t.default_name);
   const double weight = entry.number("weight", 1.0, 0, inf);
-  std::shared_ptr<const Residual> residual = t->make(entry, context);
+  std::shared_ptr<const Residual> residual = t.make(entry, context);
   const bool running_only = residual->needs() & kNeedsControl;
   const double terminal = entry.number("terminal_weight", running_only ? 0 : weight, 0, inf);
   if (running_only && terminal != 0)
     throw std::invalid_argument(entry.keyPath("terminal_weight") +
                                 ": must be 0 (the term needs u: it has no terminal part)");
   entry.finish();
-  return Cost(type, name, std::move(residual), weight, terminal);
+  return Cost(t.name, name, std::move(residual), weight, terminal);
 }
 
 nlohmann::json toJson(const Cost& term) {

@@ -26,7 +26,8 @@ nlohmann::json TorqueRegularisation::keys() const {
 std::shared_ptr<const Residual> makeTorqueRegularisation(Params& keys, const TermContext& context) {
   const int nv = context.dynamics.nv();
   const Vec fallback = context.torque_w.size() ? context.torque_w : Vec::Ones(nv);
-  return std::make_shared<TorqueRegularisation>(keys::nonNegativeVector(keys, "torque_w", fallback, nv));
+  return std::make_shared<TorqueRegularisation>(
+      keys::nonNegativeVector(keys, "torque_w", fallback, nv));
 }
 
 void TorqueRegularisation::calc(ResidualData& d, const NodePoint& p) const {
