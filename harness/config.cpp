@@ -253,11 +253,10 @@ void parseOcp(Params& p, Config& c) {
   o.finish();
 }
 
-// constraints.torque: the OCP's control bounds, the model's ctrlrange or per
-// joint a symmetric limit l (> 0, the bound [-l, l]) or a pair [lower, upper].
-void parseTorqueBounds(Params& constraints, Config& c) {
-  Params t = constraints.object("torque");
-  const bool enabled = t.boolean("enabled", false);
+// The torque bounds, the OCP's control bounds: the model's ctrlrange or per
+// joint a symmetric limit l (> 0, the bound [-l, l]) or a pair [lower, upper]
+// in limits_nm, checked also when off.
+ControlBounds parseTorqueBounds(Params& t, const Config& c) {
   const nlohmann::json& limits = t.raw("limits_nm");
   t.finish();
   const int nv = c.arm->nv();
@@ -282,13 +281,50 @@ void parseTorqueBounds(Params& constraints, Config& c) {
         fail(at, "needs lower <= upper (got " + e.dump() + ")");
     }
   }
-  if (enabled) c.ocp.control_bounds = bounds;
+  return bounds;
 }
 
+// The torque bounds are no residual family (a box on u, problems/control_bounds.h)
+// but are spelled like one.
+const char* const kTorqueType = "torque";
+
+// The constraints list: entries {"type": ..., <its keys>}, each type at most once.
+void parseConstraintList(const nlohmann::json& list, const std::string& key, Config& c) {
+  const std::string types = constraintTypes().joinedNames() + ", " + kTorqueType;
+  std::vector<std::string> seen;
+  for (size_t i = 0; i < list.size(); ++i) {
+    Params entry(list[i], key + "[" + std::to_string(i) + "]");
+    if (!entry.has("type")) fail(entry.keyPath("type"), "is required (one of " + types + ")");
+    const std::string type = entry.string("type", "");
+    if (std::find(seen.begin(), seen.end(), type) != seen.end())
+      fail(entry.keyPath("type"), "'" + type + "' is given twice (one entry per type)");
+    seen.push_back(type);
+    if (type == kTorqueType) {
+      c.ocp.control_bounds = parseTorqueBounds(entry, c);
+    } else if (const ConstraintType* family = constraintTypes().find(type)) {
+      c.ocp.constraints.push_back({family->name, family->parse(entry, *c.arm, true)});
+    } else {
+      fail(entry.keyPath("type"), "unknown constraint type '" + type + "' (valid: " + types + ")");
+    }
+  }
+  sortFamilies(c.ocp.constraints);
+}
+
+// The constraints as a list, or in the object spelling (constraints.<type>).
 void parseConstraints(Params& p, Config& c) {
+  const std::string key = p.keyPath("constraints");
+  const nlohmann::json& constraints = p.raw("constraints");
+  if (constraints.is_array()) return parseConstraintList(constraints, key, c);
+  if (!constraints.is_null() && !constraints.is_object())
+    fail(key, "must be a list of entries, each {\"type\": ...} (got " + constraints.dump() + ")");
   Params k = p.object("constraints");
-  parseTorqueBounds(k, c);
-  c.ocp.constraints = parseConstraintFamilies(k, *c.arm);
+  Params t = k.object(kTorqueType);
+  const bool torque = t.boolean("enabled", false);
+  const ControlBounds bounds = parseTorqueBounds(t, c);
+  if (torque) c.ocp.control_bounds = bounds;
+  for (const ConstraintType& type : constraintTypes().entries())
+    if (auto residual = parseFamilyKey(type, k, *c.arm))
+      c.ocp.constraints.push_back({type.name, std::move(residual)});
   k.finish();
 }
 
@@ -603,19 +639,48 @@ nlohmann::json toJson(const Config& c) {
   return json;
 }
 
+namespace {
+// One step of a --set key path: an object's key, or (index >= 0) a list's entry.
+struct PathStep {
+  std::string key;
+  long index = -1;
+};
+
+// "a.b[2].c" as a, b, [2], c; nothing when malformed.
+std::vector<PathStep> splitKeyPath(const std::string& key) {
+  std::vector<PathStep> steps;
+  size_t i = 0;
+  while (true) {
+    const size_t name_end = key.find_first_of(".[", i);
+    const std::string name = key.substr(i, name_end - i);
+    if (name.empty()) return {};
+    steps.push_back({name});
+    if (name_end == std::string::npos) return steps;
+    i = name_end;
+    while (i < key.size() && key[i] == '[') {
+      const size_t close = key.find(']', i);
+      const std::string digits = close == std::string::npos ? "" : key.substr(i + 1, close - i - 1);
+      if (digits.empty() || digits.size() > 6 ||
+          digits.find_first_not_of("0123456789") != std::string::npos)
+        return {};
+      steps.push_back({"", std::stol(digits)});
+      i = close + 1;
+    }
+    if (i == key.size()) return steps;
+    if (key[i] != '.') return {};
+    ++i;
+  }
+}
+}  // namespace
+
 std::string applyOverride(nlohmann::json& doc, const std::string& assignment) {
   const size_t eq = assignment.find('=');
   const std::string key = assignment.substr(0, eq);
-  std::vector<std::string> parts;
-  for (size_t start = 0;;) {
-    const size_t dot = key.find('.', start);
-    parts.push_back(key.substr(start, dot - start));
-    if (dot == std::string::npos) break;
-    start = dot + 1;
-  }
-  for (const auto& part : parts)
-    if (eq == std::string::npos || part.empty())
-      throw InputError("--set '" + assignment + "': expected key.path=value");
+  const std::vector<PathStep> steps =
+      eq == std::string::npos ? std::vector<PathStep>{} : splitKeyPath(key);
+  if (steps.empty())
+    throw InputError("--set '" + assignment +
+                     "': expected key.path=value (a list's entry as key[i])");
   // The key and a bare-string value end up in error messages and result files
   // as JSON text, whose writer throws on bytes that are not UTF-8.
   try {
@@ -627,16 +692,26 @@ std::string applyOverride(nlohmann::json& doc, const std::string& assignment) {
   nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
   if (value.is_discarded()) value = text;
 
+  // Objects on the path are made when missing; a list's entry must exist.
   nlohmann::json* node = &doc;
   std::string walked;
-  for (size_t i = 0; i + 1 < parts.size(); ++i) {
-    walked += (walked.empty() ? "" : ".") + parts[i];
-    nlohmann::json& next = (*node)[parts[i]];
-    if (next.is_null()) next = nlohmann::json::object();
-    if (!next.is_object()) throw InputError("--set " + key + ": " + walked + " is not an object");
-    node = &next;
+  for (const PathStep& step : steps) {
+    if (step.index < 0) {
+      if (node->is_null()) *node = nlohmann::json::object();
+      if (!node->is_object())
+        throw InputError("--set " + key + ": " + walked + " is not an object");
+      node = &(*node)[step.key];
+      walked += (walked.empty() ? "" : ".") + step.key;
+    } else {
+      if (!node->is_array()) throw InputError("--set " + key + ": " + walked + " is not a list");
+      if (step.index >= static_cast<long>(node->size()))
+        throw InputError("--set " + key + ": " + walked + " has " + std::to_string(node->size()) +
+                         " entries (no [" + std::to_string(step.index) + "])");
+      node = &(*node)[static_cast<size_t>(step.index)];
+      walked += "[" + std::to_string(step.index) + "]";
+    }
   }
-  (*node)[parts.back()] = value;
+  *node = value;
   return key;
 }
 

@@ -150,8 +150,10 @@ nlohmann::json runIdentity(const Config& config);
 std::string runLabel(const Config& config);
 
 // Applies "key.path=value" to doc: value is JSON, or a plain string when it is
-// not valid JSON. Creates missing objects on the path; returns the key path.
-// Throws InputError on a malformed assignment or a path through a non-object.
+// not valid JSON. A list's entry is key[i] ("ocp.costs[0].weight=300", the
+// spelling of the errors' key paths). Creates missing objects on the path;
+// returns the key path. Throws InputError on a malformed assignment, a path
+// through a non-object, or an entry the list does not have.
 std::string applyOverride(nlohmann::json& doc, const std::string& assignment);
 
 // Reads the file, applies the overrides in order, parses. Errors name the file

@@ -18,7 +18,7 @@ const FieldTable<AgdSolver::Settings>& AgdSolver::fields() {
           .boolean("reset_moments", &S::reset_moments, false,
                    "zero the moments at every solve instead of carrying them over")
           .boolean("project_controls", &S::project_controls, false,
-                   "clamp the warm start and every step into `constraints.torque`'s bounds "
+                   "clamp the warm start and every step into the `torque` constraint's bounds "
                    "(projected ADAM; the moments keep the raw gradient, solvers/agd.h); "
                    "converged when the gradient projected onto the box is below the tolerance");
   return table;

@@ -142,5 +142,26 @@ TEST(Config, OverridesTakeJsonOrBareStrings) {
   EXPECT_THROW(applyOverride(doc, "solver..name=1"), InputError);
 }
 
+// A list's entry by index, as the errors' key paths spell it: it must exist.
+TEST(Config, OverridesReachIntoListEntries) {
+  nlohmann::json doc = {{"ocp", {{"costs", {{{"type", "ee_position"}, {"weight", 30}}}}}}};
+  EXPECT_EQ(applyOverride(doc, "ocp.costs[0].weight=300"), "ocp.costs[0].weight");
+  EXPECT_EQ(doc["ocp"]["costs"][0]["weight"], 300);
+  const auto error = [&](const std::string& assignment) {
+    try {
+      applyOverride(doc, assignment);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("ocp.costs[1].weight=3"),
+            "--set ocp.costs[1].weight: ocp.costs has 1 entries (no [1])");
+  EXPECT_EQ(error("ocp[0]=3"), "--set ocp[0]: ocp is not a list");
+  for (const char* bad : {"ocp.costs[].weight=1", "ocp.costs[x]=1", "ocp.costs[0=1", "[0]=1",
+                          "ocp.costs[0]x=1", "ocp.=1"})
+    EXPECT_NE(error(bad).find("expected key.path=value"), std::string::npos) << bad;
+}
+
 }  // namespace
 }  // namespace mpc

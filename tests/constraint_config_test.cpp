@@ -69,5 +69,50 @@ TEST(ConstraintConfig, ErrorsNameTheKey) {
       << panda;
 }
 
+// The list and the object spelling read the same families and bounds (the
+// scenario configs are in the list's; the metrics echo the object's).
+TEST(ConstraintConfig, TheListAndTheObjectSpellingAgree) {
+  const std::string& c = test::kCircle;
+  const Config list = loadConfig(
+      c, {"constraints=[{\"type\": \"torque\", \"limits_nm\": [9, 9, 9, 9, 9, 9, 9]}, "
+          "{\"type\": \"ee_half_spaces\", \"planes\": [{\"normal\": [0, 0, -1], "
+          "\"offset_m\": -0.2}]}, {\"type\": \"joint_position\", \"margin_rad\": 0.1}]"});
+  const Config object = loadConfig(
+      c, {"constraints.torque.enabled=true", "constraints.torque.limits_nm=[9, 9, 9, 9, 9, 9, 9]",
+          "constraints.ee_half_spaces=[{\"normal\": [0, 0, -1], \"offset_m\": -0.2}]",
+          "constraints.joint_position.enabled=true", "constraints.joint_position.margin_rad=0.1"});
+  EXPECT_EQ(toJson(list)["constraints"], toJson(object)["constraints"]);
+  // Rows in the registry's order, whatever the list's.
+  ASSERT_EQ(list.ocp.constraints.size(), 2u);
+  EXPECT_EQ(list.ocp.constraints[0].name, "joint_position");
+  EXPECT_TRUE(list.ocp.control_bounds.enabled());
+}
+
+TEST(ConstraintConfig, ListErrorsNameTheEntry) {
+  const std::string& c = test::kCircle;
+  const auto set = [&](const std::string& list) { return loadError(c, {"constraints=" + list}); };
+  const std::string types = "joint_position, joint_velocity, ee_half_spaces, torque";
+  EXPECT_EQ(set("[{\"margin_rad\": 1}]"),
+            c + ": --set constraints[0].type: is required (one of " + types + ")");
+  EXPECT_EQ(set("[{\"type\": \"wall\"}]"),
+            c + ": --set constraints[0].type: unknown constraint type 'wall' (valid: " + types +
+                ")");
+  EXPECT_EQ(set("[{\"type\": \"torque\"}, {\"type\": \"torque\"}]"),
+            c + ": --set constraints[1].type: 'torque' is given twice (one entry per type)");
+  EXPECT_EQ(set("[{\"type\": \"ee_half_spaces\", \"planes\": [{\"normal\": [0, 2, 0], "
+                "\"offset_m\": 0}]}]"),
+            c + ": --set constraints[0].planes[0].normal: must be a unit vector (its norm is 2)");
+  EXPECT_EQ(set("[{\"type\": \"ee_half_spaces\"}]"),
+            c + ": --set constraints[0].planes: is required (an array of {normal, offset_m})");
+  EXPECT_EQ(set("[{\"type\": \"joint_velocity\", \"enabled\": true}]"),
+            c + ": --set constraints[0].enabled: unknown key");
+  EXPECT_EQ(set("3"),
+            c + ": --set constraints: must be a list of entries, each {\"type\": ...} (got 3)");
+  // An entry of a list-spelled config, by index.
+  EXPECT_EQ(loadError(test::kWall, {"constraints[0].planes[0].offset_m=200"}),
+            test::kWall +
+                ": --set constraints[0].planes[0].offset_m: must be in [-100, 100] (got 200)");
+}
+
 }  // namespace
 }  // namespace mpc

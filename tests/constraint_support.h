@@ -26,7 +26,7 @@ inline std::vector<ConstrainedProblem> constrainedProblems() {
   return {{"wall", kWall, {}},
           {"joint_limit",
            kJointLimit,
-           {"constraints.joint_position.upper_rad=[2.96706,2.0944,2.96706,2.0944,2.96706,0.85,"
+           {"constraints[0].upper_rad=[2.96706,2.0944,2.96706,2.0944,2.96706,0.85,"
             "3.05433]"}}};
 }
 

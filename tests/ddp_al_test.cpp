@@ -28,7 +28,7 @@ TEST(DdpAl, ParametersAreCheckedAndDdpsPassThrough) {
 // A wall the arm never reaches: the penalty is zero with zero gradient and
 // Hessian on every node, so the augmented iterations are ddp-box's, bit for bit.
 TEST(DdpAl, WithAnInactiveConstraintItsIteratesAreDdpBoxs) {
-  const Config c = loadConfig(test::kWall, {"constraints.ee_half_spaces=[{\"normal\": [0, 0, -1], "
+  const Config c = loadConfig(test::kWall, {"constraints[0].planes=[{\"normal\": [0, 0, -1], "
                                             "\"offset_m\": 10}]"});
   OpenLoopProblem p = openLoopProblem(c);
   Trajectory a = p.guess, b = p.guess;
@@ -48,7 +48,8 @@ TEST(DdpAl, WithAnInactiveConstraintItsIteratesAreDdpBoxs) {
 // iiwa's otherwise).
 TEST(DdpAl, AnotherModelsProblemWithTheSameRowsStartsAfresh) {
   const std::string plane =
-      "constraints.ee_half_spaces=[{\"normal\": [0, 0, 1], \"offset_m\": -10}]";
+      "constraints=[{\"type\": \"ee_half_spaces\", \"planes\": [{\"normal\": [0, 0, 1], "
+      "\"offset_m\": -10}]}]";
   OpenLoopProblem iiwa = openLoopProblem(loadConfig(test::kWall, {plane}));
   OpenLoopProblem ur5e = openLoopProblem(
       loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/ur5e.json", {plane}));

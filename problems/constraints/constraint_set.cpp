@@ -12,26 +12,51 @@ const Registry<ConstraintType>& constraintTypes() {
   static const Registry<ConstraintType> registry(
       "constraint family",
       {{"joint_position", "lower <= q <= upper: the model's ranges shrunk by margin_rad, or given",
-        parseJointPosition, {{"enabled", false}}},
+        parseJointPosition, nullptr},
        {"joint_velocity", "|v_i| <= limit_rad_s[i] (KUKA's iiwa 14 limits by default)",
-        parseJointVelocity, {{"enabled", false}}},
-       {"ee_half_spaces", "n_j . p_ee(q) <= offset_m for each {normal, offset_m}", parseHalfSpaces,
-        nlohmann::json::array()}});
+        parseJointVelocity, nullptr},
+       {"ee_half_spaces", "n_j . p_ee(q) <= offset_m for each plane {normal, offset_m}",
+        parseHalfSpaces, parseHalfSpaces}});
   return registry;
 }
 
-std::vector<ConstraintFamily> parseConstraintFamilies(Params& constraints, const ArmModel& arm) {
-  std::vector<ConstraintFamily> families;
-  for (const ConstraintType& type : constraintTypes().entries())
-    if (auto residual = type.parse(constraints, arm))
-      families.push_back({type.name, std::move(residual)});
-  return families;
+std::shared_ptr<const Residual> parseFamilyKey(const ConstraintType& type, Params& constraints,
+                                               const ArmModel& arm) {
+  if (type.parse_items) {
+    const std::string key = constraints.keyPath(type.name);
+    const nlohmann::json& items = constraints.raw(type.name);
+    if (items.is_null() || (items.is_array() && items.empty())) return nullptr;
+    return type.parse_items(items, key);
+  }
+  Params entry = constraints.object(type.name);
+  const bool enabled = entry.boolean("enabled", false);
+  return type.parse(entry, arm, enabled);
+}
+
+void sortFamilies(std::vector<ConstraintFamily>& families) {
+  const std::vector<ConstraintType>& types = constraintTypes().entries();
+  const auto rank = [&](const ConstraintFamily& f) {
+    return &constraintTypes().at(f.name) - types.data();
+  };
+  std::stable_sort(families.begin(), families.end(),
+                   [&](const ConstraintFamily& a, const ConstraintFamily& b) {
+                     return rank(a) < rank(b);
+                   });
 }
 
 nlohmann::json toJson(const std::vector<ConstraintFamily>& families) {
   nlohmann::json j = nlohmann::json::object();
-  for (const ConstraintType& type : constraintTypes().entries()) j[type.name] = type.off;
-  for (const ConstraintFamily& f : families) j[f.name] = f.residual->keys();
+  for (const ConstraintType& type : constraintTypes().entries())
+    j[type.name] = type.parse_items ? nlohmann::json::array() : nlohmann::json{{"enabled", false}};
+  for (const ConstraintFamily& f : families) {
+    const nlohmann::json keys = f.residual->keys();
+    if (constraintTypes().at(f.name).parse_items) {
+      j[f.name] = keys.begin().value();  // the bare items: the family's one key
+    } else {
+      j[f.name] = keys;
+      j[f.name]["enabled"] = true;
+    }
+  }
   return j;
 }
 

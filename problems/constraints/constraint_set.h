@@ -1,7 +1,7 @@
 // The OCP's inequality constraints g(x_k) <= 0 as a list of families (the
 // way Crocoddyl's constraint manager holds residuals), each a Residual whose
-// r is g, switched on by the config (constraints.<family>, configs/README.md;
-// the family types are the registry below). They apply to the states
+// r is g, switched on by the config (configs/README.md, "constraints"; the
+// family types are the registry below). They apply to the states
 // x_1..x_N: x_0 is the measured state, which no control can change. The
 // families here constrain the state alone (dg/du = 0). Rows are the
 // families' rows in the registry's order, so a row of g means the same thing
@@ -29,23 +29,34 @@ struct ConstraintFamily {
   std::shared_ptr<const Residual> residual;
 };
 
+// A family is spelled in the config either as an entry of the constraints
+// list, {"type": <name>, <its keys>}, or (the older spelling) as the key
+// constraints.<name> of a constraints object: an object with `enabled`
+// beside its keys, or for a family with parse_items its items bare
+// (constraints.ee_half_spaces: [...]).
 struct ConstraintType {
-  const char* name;  // constraints.<name>
-  const char* doc;   // one line
-  // Reads constraints.<name> from the constraints object against the model;
-  // null when the family is off. Throws std::invalid_argument naming the key.
-  std::shared_ptr<const Residual> (*parse)(Params& constraints, const ArmModel& arm);
-  // constraints.<name> as the metrics echo a family that is off.
-  nlohmann::json off;
+  const char* name;
+  const char* doc;  // one line
+  // Reads the family's own keys from its entry against the model, entry.finish()
+  // included; null when off. Throws std::invalid_argument naming the key.
+  std::shared_ptr<const Residual> (*parse)(Params& entry, const ArmModel& arm, bool enabled);
+  // The older spelling's bare items at key, for a family that has one; null otherwise.
+  std::shared_ptr<const Residual> (*parse_items)(const nlohmann::json& items,
+                                                 const std::string& key);
 };
 
 // The families in their rows' order. A new family is its residual's file
 // pair and one line in constraint_set.cpp's table.
 const Registry<ConstraintType>& constraintTypes();
 
-// Every type's key of the constraints object; the caller's finish() rejects others.
-std::vector<ConstraintFamily> parseConstraintFamilies(Params& constraints, const ArmModel& arm);
-// Every type's key: the family's resolved keys when it is on, `off` otherwise.
+// constraints.<type.name> of the object spelling from the constraints object
+// (a list entry is type.parse(entry, arm, true)).
+std::shared_ptr<const Residual> parseFamilyKey(const ConstraintType& type, Params& constraints,
+                                               const ArmModel& arm);
+// The families in the registry's (their rows') order.
+void sortFamilies(std::vector<ConstraintFamily>& families);
+// The object spelling of every type: the family's keys when it is on, its
+// off value otherwise (the metrics echo this; parseable back).
 nlohmann::json toJson(const std::vector<ConstraintFamily>& families);
 
 class ConstraintSet {

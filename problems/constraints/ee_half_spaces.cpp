@@ -7,11 +7,11 @@
 
 namespace mpc {
 
-EeHalfSpaces::EeHalfSpaces(std::vector<HalfSpace> planes)
+EeHalfSpaces::EeHalfSpaces(std::vector<HalfSpace> planes, const std::string& key)
     : Residual(static_cast<int>(planes.size()), kNeedsSitePosition), planes_(std::move(planes)) {
   for (size_t j = 0; j < planes_.size(); ++j) {
     HalfSpace& h = planes_[j];
-    const std::string at = "constraints.ee_half_spaces[" + std::to_string(j) + "]";
+    const std::string at = key + "[" + std::to_string(j) + "]";
     if (!(std::abs(h.normal.norm() - 1) <= 1e-6))
       keys::fail(at + ".normal", "must be a unit vector (its norm is " +
                                      keys::show(h.normal.norm()) + ")");
@@ -25,7 +25,7 @@ nlohmann::json EeHalfSpaces::keys() const {
   for (const HalfSpace& h : planes_)
     planes.push_back({{"normal", {h.normal.x(), h.normal.y(), h.normal.z()}},
                       {"offset_m", h.offset_m}});
-  return planes;
+  return {{"planes", planes}};
 }
 
 void EeHalfSpaces::calc(ResidualData& d, const NodePoint& p) const {
@@ -58,12 +58,10 @@ void EeHalfSpaces::addGaussNewton(ResidualData&, const NodePoint& p, double c,
   out.lxx.topLeftCorner(jac.cols(), jac.cols()).noalias() += c * jac.transpose() * normals * jac;
 }
 
-std::shared_ptr<const Residual> parseHalfSpaces(Params& k, const ArmModel&) {
-  const std::string key = k.keyPath("ee_half_spaces");
-  const nlohmann::json& list = k.raw("ee_half_spaces");
-  if (list.is_null() || (list.is_array() && list.empty())) return nullptr;
-  if (!list.is_array())
-    keys::fail(key, "must be an array of {normal, offset_m} (got " + list.dump() + ")");
+std::shared_ptr<const Residual> parseHalfSpaces(const nlohmann::json& list,
+                                                const std::string& key) {
+  if (!list.is_array() || list.empty())
+    keys::fail(key, "must be a non-empty array of {normal, offset_m} (got " + list.dump() + ")");
   std::vector<HalfSpace> planes;
   for (size_t j = 0; j < list.size(); ++j) {
     Params h(list[j], key + "[" + std::to_string(j) + "]");
@@ -75,7 +73,16 @@ std::shared_ptr<const Residual> parseHalfSpaces(Params& k, const ArmModel&) {
     h.finish();
     planes.push_back(plane);
   }
-  return std::make_shared<EeHalfSpaces>(std::move(planes));
+  return std::make_shared<EeHalfSpaces>(std::move(planes), key);
+}
+
+std::shared_ptr<const Residual> parseHalfSpaces(Params& entry, const ArmModel&, bool enabled) {
+  const std::string key = entry.keyPath("planes");
+  const nlohmann::json& list = entry.raw("planes");
+  entry.finish();
+  if (!enabled) return nullptr;
+  if (list.is_null()) keys::fail(key, "is required (an array of {normal, offset_m})");
+  return parseHalfSpaces(list, key);
 }
 
 }  // namespace mpc

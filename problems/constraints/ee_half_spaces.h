@@ -1,6 +1,6 @@
 // End-effector half-spaces n_j . p_ee(q) <= c_j (a wall, a table, a ceiling),
 // any number of them: g_j = n_j . p_ee - c_j, dg_j/dq = n_j^T ee_jac
-// (constraints.ee_half_spaces, configs/README.md). The normals are unit
+// (the ee_half_spaces family, configs/README.md). The normals are unit
 // vectors within 1e-6 (checked, then normalised exactly, so that a typo is
 // not silently rescaled), so g_j is the signed distance to plane j in metres.
 #pragma once
@@ -19,9 +19,11 @@ struct HalfSpace {
 
 class EeHalfSpaces : public Residual {
  public:
-  // Throws std::invalid_argument naming constraints.ee_half_spaces[j].normal
-  // or .offset_m on a normal that is not a unit vector or a non-finite offset.
-  explicit EeHalfSpaces(std::vector<HalfSpace> planes);
+  // Throws std::invalid_argument naming key[j].normal or .offset_m (key: where
+  // the planes were read) on a normal that is not a unit vector or a
+  // non-finite offset.
+  explicit EeHalfSpaces(std::vector<HalfSpace> planes,
+                        const std::string& key = "constraints.ee_half_spaces");
   nlohmann::json keys() const override;
   void calc(ResidualData& d, const NodePoint& p) const override;
   void jacobians(ResidualData& d, const NodePoint& p, Mat& rx, Mat& ru) const override;
@@ -34,8 +36,10 @@ class EeHalfSpaces : public Residual {
   std::vector<HalfSpace> planes_;
 };
 
-// constraints.ee_half_spaces, an array of {normal, offset_m}; null when empty
-// or absent.
-std::shared_ptr<const Residual> parseHalfSpaces(Params& constraints, const ArmModel& arm);
+// The planes, a non-empty array of {normal, offset_m} at key.
+std::shared_ptr<const Residual> parseHalfSpaces(const nlohmann::json& planes,
+                                                const std::string& key);
+// The family's entry {planes}; null when off.
+std::shared_ptr<const Residual> parseHalfSpaces(Params& entry, const ArmModel& arm, bool enabled);
 
 }  // namespace mpc

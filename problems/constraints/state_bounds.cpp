@@ -53,11 +53,10 @@ std::shared_ptr<const StateBounds> StateBounds::jointVelocities(const Vec& limit
 // As the config reads back: the margin is in the bounds.
 nlohmann::json StateBounds::keys() const {
   if (block_ == Block::Positions)
-    return {{"enabled", true},
-            {"lower_rad", toJson(lower_)},
+    return {{"lower_rad", toJson(lower_)},
             {"upper_rad", toJson(upper_)},
             {"margin_rad", 0.0}};
-  return {{"enabled", true}, {"limit_rad_s", toJson(upper_)}};
+  return {{"limit_rad_s", toJson(upper_)}};
 }
 
 void StateBounds::calc(ResidualData& d, const NodePoint& p) const {
@@ -86,10 +85,8 @@ void StateBounds::addGaussNewton(ResidualData&, const NodePoint&, double c,
   out.lxx.diagonal().segment(offset_, lower_.size()).array() += 2 * c;
 }
 
-std::shared_ptr<const Residual> parseJointPosition(Params& k, const ArmModel& arm) {
+std::shared_ptr<const Residual> parseJointPosition(Params& o, const ArmModel& arm, bool enabled) {
   const double inf = std::numeric_limits<double>::infinity();
-  Params o = k.object("joint_position");
-  const bool enabled = o.boolean("enabled", false);
   const double margin = o.number("margin_rad", 0, 0, 10);
   const mjModel* m = arm.mj();
   const int nv = arm.nv();
@@ -120,9 +117,7 @@ namespace {
 bool isIiwa14(const ArmModel& arm) { return std::string(arm.mj()->names).rfind("iiwa14", 0) == 0; }
 }  // namespace
 
-std::shared_ptr<const Residual> parseJointVelocity(Params& k, const ArmModel& arm) {
-  Params o = k.object("joint_velocity");
-  const bool enabled = o.boolean("enabled", false);
+std::shared_ptr<const Residual> parseJointVelocity(Params& o, const ArmModel& arm, bool enabled) {
   const int nv = arm.nv();
   const bool given = o.has("limit_rad_s");
   const Vec limit =

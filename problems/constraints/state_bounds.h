@@ -47,10 +47,13 @@ class StateBounds : public Residual {
   Vec lower_, upper_;
 };
 
-// constraints.joint_position {enabled, margin_rad, lower_rad, upper_rad} and
-// constraints.joint_velocity {enabled, limit_rad_s} against the model; null
-// when the family is off.
-std::shared_ptr<const Residual> parseJointPosition(Params& constraints, const ArmModel& arm);
-std::shared_ptr<const Residual> parseJointVelocity(Params& constraints, const ArmModel& arm);
+// The joint_position family's keys {margin_rad, lower_rad, upper_rad} and the
+// joint_velocity family's {limit_rad_s} from its entry, against the model;
+// null when the family is off (its keys are then read but not checked
+// against the model).
+std::shared_ptr<const Residual> parseJointPosition(Params& entry, const ArmModel& arm,
+                                                   bool enabled);
+std::shared_ptr<const Residual> parseJointVelocity(Params& entry, const ArmModel& arm,
+                                                   bool enabled);
 
 }  // namespace mpc
