@@ -12,8 +12,8 @@
 #include <cstdlib>
 #include <new>
 
-#include "harness/closed_loop.h"
-#include "harness/config.h"
+#include "harness/loop/closed_loop.h"
+#include "harness/app/config.h"
 
 namespace {
 
@@ -45,6 +45,19 @@ void* counted(void* p) {
 void* operator new[](std::size_t size, std::align_val_t align) {
   return operator new(size, align);
 }
+// The nothrow forms too (std::stable_sort's buffer takes them): left to the
+// runtime, or to ASan's interceptors, they would allocate with a different
+// allocator than the replaced delete frees with.
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  void* p = std::malloc(size ? size : 1);
+  if (p) allocations.fetch_add(1, std::memory_order_relaxed);
+  return p;
+}
+void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept {
+  return operator new(size, tag);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
