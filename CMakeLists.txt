@@ -58,7 +58,9 @@ find_package(PkgConfig REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
-# The dependency order is harness -> solvers -> problems.
+# The dependency order is harness (app -> loop) -> solvers -> problems, one
+# library each; tests/layering_test.py checks that the includes point the same
+# way.
 file(GLOB PROBLEM_SOURCES CONFIGURE_DEPENDS problems/*.cpp problems/costs/*.cpp
   problems/constraints/*.cpp)
 add_library(mpc_problems STATIC ${PROBLEM_SOURCES})
@@ -70,13 +72,14 @@ add_library(mpc_solvers STATIC ${SOLVER_SOURCES})
 target_link_libraries(mpc_solvers PUBLIC mpc_problems nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::IPOPT)
 
-file(GLOB HARNESS_SOURCES CONFIGURE_DEPENDS harness/*.cpp harness/tasks/*.cpp)
-list(REMOVE_ITEM HARNESS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/harness/main.cpp)
-add_library(mpc_harness STATIC ${HARNESS_SOURCES})
-target_link_libraries(mpc_harness PUBLIC mpc_solvers PRIVATE OpenGL::EGL)
-target_compile_definitions(mpc_harness PUBLIC
+# The closed-loop library: plant, controller, tasks, metrics, calibration,
+# the loops and the settings they take.
+file(GLOB LOOP_SOURCES CONFIGURE_DEPENDS harness/loop/*.cpp harness/loop/tasks/*.cpp)
+add_library(mpc_loop STATIC ${LOOP_SOURCES})
+target_link_libraries(mpc_loop PUBLIC mpc_solvers)
+target_compile_definitions(mpc_loop PUBLIC
   MPC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" MPC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
-# The commit and dirty state of the sources as built, for harness/build_info.cpp:
+# The commit and dirty state of the sources as built, for harness/loop/build_info.cpp:
 # recorded on every build (a custom target is always out of date), so a stale
 # binary cannot claim the current HEAD; the header changes, and
 # build_info.cpp recompiles, only when the state does.
@@ -86,20 +89,26 @@ add_custom_target(git_state
           -DMPC_OUTPUT=${GIT_STATE_HEADER} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/git_state.cmake
   BYPRODUCTS ${GIT_STATE_HEADER}
   VERBATIM)
-add_dependencies(mpc_harness git_state)
-target_include_directories(mpc_harness PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(mpc_loop git_state)
+target_include_directories(mpc_loop PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
-add_executable(mpcbench harness/main.cpp)
-target_link_libraries(mpcbench PRIVATE mpc_harness CLI11::CLI11)
+# The mpcbench application: reading configs, the commands, result files, rendering.
+file(GLOB APP_SOURCES CONFIGURE_DEPENDS harness/app/*.cpp)
+list(REMOVE_ITEM APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/harness/app/main.cpp)
+add_library(mpc_app STATIC ${APP_SOURCES})
+target_link_libraries(mpc_app PUBLIC mpc_loop PRIVATE OpenGL::EGL)
+
+add_executable(mpcbench harness/app/main.cpp)
+target_link_libraries(mpcbench PRIVATE mpc_app CLI11::CLI11)
 
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS harness/bench/*.cpp)
 add_executable(microbench ${BENCH_SOURCES})
-target_link_libraries(microbench PRIVATE mpc_harness benchmark::benchmark)
+target_link_libraries(microbench PRIVATE mpc_app benchmark::benchmark)
 
 # What the fuzz targets feed the loaders; the unit tests replay the committed
 # corpora through it (tests/fuzz/inputs.h).
 add_library(mpc_fuzz_inputs STATIC tests/fuzz/inputs.cpp)
-target_link_libraries(mpc_fuzz_inputs PUBLIC mpc_harness)
+target_link_libraries(mpc_fuzz_inputs PUBLIC mpc_app)
 if(MPC_FUZZ)
   # One target per tests/fuzz/NAME_fuzz.cpp (make fuzz runs each).
   file(GLOB FUZZ_SOURCES CONFIGURE_DEPENDS tests/fuzz/*_fuzz.cpp)
@@ -115,7 +124,7 @@ endif()
 enable_testing()
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
 add_executable(unit_tests ${TEST_SOURCES})
-target_link_libraries(unit_tests PRIVATE mpc_harness mpc_fuzz_inputs GTest::gtest
+target_link_libraries(unit_tests PRIVATE mpc_app mpc_fuzz_inputs GTest::gtest
   GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(unit_tests WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
@@ -127,7 +136,7 @@ add_dependencies(unit_tests mpcbench)
 # No heap allocation per control cycle: a binary of its own, counting every
 # allocation (tests/allocation); Eigen's malloc calls are wrapped to count.
 add_executable(allocation_test tests/allocation/allocation_test.cpp)
-target_link_libraries(allocation_test PRIVATE mpc_harness GTest::gtest GTest::gtest_main)
+target_link_libraries(allocation_test PRIVATE mpc_app GTest::gtest GTest::gtest_main)
 target_link_options(allocation_test PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc)
 gtest_discover_tests(allocation_test WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
   DISCOVERY_TIMEOUT 60)
@@ -154,13 +163,17 @@ add_test(NAME Results.KindSchemaJobsAndNoNameLists COMMAND /usr/bin/python3 test
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(Results.KindSchemaJobsAndNoNameLists PROPERTIES
   ENVIRONMENT MPCBENCH=$<TARGET_FILE:mpcbench>)
+# The rooms depend only downward (C++ includes, the figures' imports).
+add_test(NAME Layering.IncludesAndImportsPointDownward COMMAND /usr/bin/python3 tests/layering_test.py
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 # Python alone (Results asks mpcbench for its list, covered in C++ by Cli.ListJson*):
 # make test-asan leaves them out.
 set_tests_properties(Report.Verdicts FuzzCorpus.EveryGateAndSweepInputLoadsOrIsRejectedInOneLine
-  Results.KindSchemaJobsAndNoNameLists PROPERTIES LABELS python)
+  Results.KindSchemaJobsAndNoNameLists Layering.IncludesAndImportsPointDownward
+  PROPERTIES LABELS python)
 
 # harness/orchestration sweep: the grid and zip expansions, bad sweep files, and a tiny
-# real sweep through GNU parallel and harness/run_job.sh.
+# real sweep through GNU parallel and harness/orchestration/run_job.sh.
 add_test(NAME Sweep.ExpandsRunsAndCollects COMMAND /usr/bin/python3 tests/sweep_test.py
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(Sweep.ExpandsRunsAndCollects PROPERTIES

@@ -119,7 +119,7 @@ bench: build
 	$(PYTHON) plots/time_split.py $(LATEST)/microbench.json --out $(LATEST)/figures/time_split
 
 reproduce: build
-	harness/reproduce.sh $(BUILD)/mpcbench $(LATEST)
+	harness/orchestration/reproduce.sh $(BUILD)/mpcbench $(LATEST)
 
 # The robustness studies (configs/sweeps/: payload, torque delay, sensing
 # noise, joint friction, model mismatch; agd 8 and ddp 2 iterations and both
@@ -171,7 +171,7 @@ soak: build
 # installs slurm-wlm and munge when missing), against the same sweep run
 # locally. Not part of make test.
 test-slurm: build
-	harness/test_slurm.sh $(BUILD)/mpcbench
+	harness/orchestration/test_slurm.sh $(BUILD)/mpcbench
 
 clean:
 	rm -rf $(BUILD) results/latest

@@ -56,7 +56,7 @@ FIGURES = [
     ("constraints_paths", "Figure 6: the constrained scenarios: the end-effector path against the "
      "table (circle-wall), the limited joint against time (circle-joint-limit)"),
 ]
-# What harness/reproduce.sh renders with `mpcbench render` into OUTDIR/videos/.
+# What harness/orchestration/reproduce.sh renders with `mpcbench render` into OUTDIR/videos/.
 VIDEOS = [
     ("disturbance-agd-ddp.mp4", "the disturbance scenario, AGD (left) and DDP (right) at the paper budgets"),
     ("circle-agd.mp4", "the circle, AGD at the paper budget"),
@@ -87,7 +87,7 @@ def load(outdir, skip_unreadable=False):
             doc = read_result(path, ("run", "solve"))
         (studies if doc["kind"] == "solve" else runs)[name] = doc
     if not runs:
-        fail(f"{outdir}/runs: no result files (run harness/reproduce.sh first)")
+        fail(f"{outdir}/runs: no result files (run harness/orchestration/reproduce.sh first)")
     return runs, studies
 
 

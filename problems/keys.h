@@ -1,5 +1,5 @@
 // Typed reads of config keys beyond Params's scalars, shared by the config
-// loader (harness/config.cpp), the task types (harness/tasks/) and the cost
+// loader (harness/app/config.cpp), the task types (harness/loop/tasks/) and the cost
 // terms (problems/costs/): errors name the key path, as every config error does.
 #pragma once
 
@@ -36,7 +36,7 @@ Vec nonNegativeVector(Params& p, const std::string& key, const Vec& fallback, in
 // [w, x, y, z] of unit norm within 1e-6 (not normalised here), or nullopt
 // when the key is absent: ocp.ee_orientation_ref and the ee_orientation
 // term's reference. (A trajectory file's quaternions, printed to fewer
-// digits, are unit within 1e-3: harness/tasks/trajectory.cpp.)
+// digits, are unit within 1e-3: harness/loop/tasks/trajectory.cpp.)
 std::optional<Eigen::Quaterniond> unitQuaternion(Params& p, const std::string& key);
 
 // The entry the key names (fallback when the key is absent); throws naming

@@ -6,7 +6,7 @@
 // w_{i,k}/2 |r_i(x_k, u_k)|^2, in the list's order (the paper's list:
 // problems/costs/paper_terms.h). The task sets each node's target and weight
 // of the terms it drives (the authors switch weights when the circle starts;
-// harness/scenario.h) through typed handles (term<EePosition>()); any term
+// harness/loop/scenario.h) through typed handles (term<EePosition>()); any term
 // can be re-weighted per node (setWeight), and a weight of 0 switches a term
 // off at that node.
 // Solvers see it through rollout, step, calcDiff and the adjoint gradients,

@@ -2,8 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include "harness/closed_loop.h"
-#include "harness/open_loop.h"
+#include "harness/app/config.h"
+#include "harness/loop/closed_loop.h"
+#include "harness/loop/open_loop.h"
 #include "solvers/registry.h"
 #include "tests/constraint_support.h"
 #include "tests/support.h"

@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "harness/scenario.h"
+#include "harness/loop/scenario.h"
 #include "harness_support.h"
 #include "support.h"
 

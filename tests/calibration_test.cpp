@@ -1,8 +1,8 @@
-#include "harness/calibration.h"
+#include "harness/loop/calibration.h"
 
 #include <gtest/gtest.h>
 
-#include "harness/scenario.h"
+#include "harness/loop/scenario.h"
 #include "harness_support.h"
 
 namespace mpc {

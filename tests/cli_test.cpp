@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "harness/config.h"
+#include "harness/app/config.h"
 #include "harness_support.h"
 #include "problems/costs/terms.h"
 #include "solvers/parameter_table.h"

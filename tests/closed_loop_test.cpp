@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "harness/closed_loop.h"
+#include "harness/loop/closed_loop.h"
 #include "harness_support.h"
 
 namespace mpc {

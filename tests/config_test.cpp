@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "harness/config.h"
+#include "harness/app/config.h"
 #include "harness_support.h"
 #include "solvers/registry.h"
 

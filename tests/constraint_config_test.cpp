@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "harness/config.h"
+#include "harness/app/config.h"
 #include "harness_support.h"
 #include "problems/constraints/state_bounds.h"
 #include "tests/constraint_support.h"

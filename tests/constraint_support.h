@@ -13,7 +13,7 @@ inline const std::string kWall = std::string(MPC_SOURCE_DIR) + "/configs/circle-
 inline const std::string kJointLimit =
     std::string(MPC_SOURCE_DIR) + "/configs/circle-joint-limit.json";
 
-// The constrained scenarios' open-loop problems (harness/open_loop.h). The
+// The constrained scenarios' open-loop problems (harness/loop/open_loop.h). The
 // wall binds there; circle-joint-limit's A6 <= 1.0 rad does not (from rest
 // at q0 the 0.2 s horizon takes A6 only to 0.89 rad), so its open-loop test
 // tightens A6 to 0.85 rad, where the joint family binds.

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "harness/config.h"
-#include "harness/metrics.h"
+#include "harness/app/config.h"
+#include "harness/loop/metrics.h"
 #include "harness_support.h"
 
 namespace mpc {

@@ -1,4 +1,4 @@
-#include "harness/controller.h"
+#include "harness/loop/controller.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "harness/closed_loop.h"
+#include "harness/loop/closed_loop.h"
 #include "harness_support.h"
 
 namespace mpc {

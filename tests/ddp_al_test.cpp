@@ -4,7 +4,8 @@
 
 #include <iostream>
 
-#include "harness/open_loop.h"
+#include "harness/app/config.h"
+#include "harness/loop/open_loop.h"
 #include "solvers/registry.h"
 #include "tests/constraint_support.h"
 #include "tests/support.h"

@@ -4,8 +4,8 @@
 
 #include <iostream>
 
-#include "harness/config.h"
-#include "harness/scenario.h"
+#include "harness/app/config.h"
+#include "harness/loop/scenario.h"
 #include "solvers/registry.h"
 #include "support.h"
 

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <random>
 
-#include "harness/closed_loop.h"
+#include "harness/loop/closed_loop.h"
 #include "harness_support.h"
 #include "support.h"
 

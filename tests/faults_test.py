@@ -2,8 +2,8 @@
 """Faults survived: runs killed midway and writes that fail (MPCBENCH names the binary).
 
 - A sweep (harness/orchestration sweep on configs/sweeps/tiny.json, its jobs through
-  harness/run_job.sh as make reproduce's) and make reproduce's jobs
-  (harness/reproduce.sh on a job file of three) killed with SIGKILL, every
+  harness/orchestration/run_job.sh as make reproduce's) and make reproduce's jobs
+  (harness/orchestration/reproduce.sh on a job file of three) killed with SIGKILL, every
   process it started, once a first job has finished: every result file left is whole
   (JSON that parses, a CSV whose rows all have the header's columns), and the
   rerun completes, redoes no finished job and counts each run once.
@@ -146,7 +146,7 @@ class KilledMidway(unittest.TestCase):
 
 
     def test_reproduce_killed_midway_then_rerun_counts_each_run_once(self):
-        # make reproduce's jobs stage (harness/reproduce.sh) on three short jobs
+        # make reproduce's jobs stage (harness/orchestration/reproduce.sh) on three short jobs
         # of its own job format; the figures and report are drawn from the runs
         # afterwards and are rewritten whole on every run.
         jobs = os.path.join(self.dir, "jobs.txt")
@@ -155,7 +155,7 @@ class KilledMidway(unittest.TestCase):
                 f.write(f"{{mpcbench}} run configs/circle.json --set solver.name={solver} "
                         f"--set duration_s=0.3 --out {{out}}/{name}.json\n")
         command = ["env", f"REPRODUCE_JOBS={jobs}", "REPRODUCE_JOBS_ONLY=1",
-                   "harness/reproduce.sh", MPCBENCH, self.dir]
+                   "harness/orchestration/reproduce.sh", MPCBENCH, self.dir]
         self.rerun_after_kill(command, 3)
 
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/config.h"
+#include "harness/app/config.h"
 
 namespace mpc::test {
 

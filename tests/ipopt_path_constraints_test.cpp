@@ -2,7 +2,8 @@
 
 #include <Eigen/QR>
 
-#include "harness/open_loop.h"
+#include "harness/app/config.h"
+#include "harness/loop/open_loop.h"
 #include "solvers/registry.h"
 #include "tests/constraint_support.h"
 

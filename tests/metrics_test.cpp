@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "harness/metrics.h"
+#include "harness/loop/metrics.h"
 #include "harness_support.h"
 
 namespace mpc {

@@ -10,9 +10,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "harness/config.h"
-#include "harness/model_defaults.h"
-#include "harness/tasks/circle.h"
+#include "harness/app/config.h"
+#include "harness/app/model_defaults.h"
+#include "harness/loop/tasks/circle.h"
 #include "harness_support.h"
 
 namespace mpc {

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "harness/output.h"
+#include "harness/app/output.h"
 #include "harness_support.h"
 
 namespace mpc {

@@ -1,11 +1,11 @@
-// The plant's perturbations (harness/plant.h, configs/README.md "plant"):
+// The plant's perturbations (harness/loop/plant.h, configs/README.md "plant"):
 // each does what it says, the defaults do nothing, and the noise is seeded.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 
-#include "harness/closed_loop.h"
-#include "harness/plant.h"
+#include "harness/loop/closed_loop.h"
+#include "harness/loop/plant.h"
 #include "harness_support.h"
 
 namespace mpc {

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "harness/config.h"
-#include "harness/tasks/registry.h"
+#include "harness/app/config.h"
+#include "harness/loop/tasks/registry.h"
 #include "problems/dynamics.h"
 #include "problems/keys.h"
 #include "solvers/registry.h"

@@ -1,7 +1,7 @@
 // mpcbench render on a short run with a push: the video's frames and size as
 // ffprobe reads them back, frames that change with time, and the errors of a
 // machine without ffmpeg.
-#include "harness/render.h"
+#include "harness/app/render.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -13,7 +13,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "harness/commands.h"
+#include "harness/app/commands.h"
 #include "harness_support.h"
 
 namespace mpc {

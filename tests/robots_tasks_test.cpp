@@ -5,7 +5,7 @@
 // task far better than an arm that ignores it.
 #include <gtest/gtest.h>
 
-#include "harness/closed_loop.h"
+#include "harness/loop/closed_loop.h"
 #include "harness_support.h"
 
 namespace mpc {

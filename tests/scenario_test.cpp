@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "harness/config.h"
-#include "harness/scenario.h"
-#include "harness/tasks/circle.h"
+#include "harness/app/config.h"
+#include "harness/loop/scenario.h"
+#include "harness/loop/tasks/circle.h"
 #include "problems/costs/ee_orientation.h"
 #include "support.h"
 

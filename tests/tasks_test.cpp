@@ -1,4 +1,4 @@
-// The task types of harness/tasks/: each one's geometry and time law exactly,
+// The task types of harness/loop/tasks/: each one's geometry and time law exactly,
 // the trajectory file's interpolation and its errors, and the registry.
 #include <gtest/gtest.h>
 
@@ -6,11 +6,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "harness/tasks/circle.h"
-#include "harness/tasks/figure_eight.h"
-#include "harness/tasks/registry.h"
-#include "harness/tasks/trajectory.h"
-#include "harness/tasks/waypoints.h"
+#include "harness/loop/tasks/circle.h"
+#include "harness/loop/tasks/figure_eight.h"
+#include "harness/loop/tasks/registry.h"
+#include "harness/loop/tasks/trajectory.h"
+#include "harness/loop/tasks/waypoints.h"
 
 namespace mpc {
 namespace {

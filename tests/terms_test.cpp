@@ -5,8 +5,8 @@
 
 #include <fstream>
 
-#include "harness/closed_loop.h"
-#include "harness/output.h"
+#include "harness/loop/closed_loop.h"
+#include "harness/app/output.h"
 #include "harness_support.h"
 #include "problems/costs/terms.h"
 #include "support.h"

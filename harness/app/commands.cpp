@@ -1,15 +1,16 @@
-#include "harness/commands.h"
+#include "harness/app/commands.h"
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iterator>
 
-#include "harness/closed_loop.h"
-#include "harness/config.h"
-#include "harness/open_loop.h"
-#include "harness/output.h"
-#include "harness/tasks/registry.h"
+#include "harness/loop/closed_loop.h"
+#include "harness/app/config.h"
+#include "harness/loop/open_loop.h"
+#include "harness/loop/soak.h"
+#include "harness/app/output.h"
+#include "harness/loop/tasks/registry.h"
 #include "problems/costs/terms.h"
 #include "problems/dynamics.h"
 #include "solvers/registry.h"
@@ -121,6 +122,23 @@ nlohmann::json listJson() {
           {"constraint_families", families},
           {"models", modelNames()},
           {"result_kinds", kinds}};
+}
+
+std::string soakCommand(const std::string& config_path, std::vector<std::string> overrides,
+                        const std::string& out, const SoakOptions& options) {
+  checkOutputPath(out, "--out");
+  // Loaded once for the run's duration and task start, then again with the
+  // pushes, so that they are checked as any config's.
+  const Config base = loadConfig(config_path, overrides);
+  overrides.push_back("disturbance.pushes=" +
+                      randomPushes(options.seed, base.task.start_s, base.duration_s).dump());
+  const Config c = loadConfig(config_path, overrides);
+  nlohmann::json result = runSoak(c, options);
+  writeFilesAtomically({{out, stampResult(result, "soak").dump(2) + "\n"}});
+  return runLabel(c) + ": " + result["status"].get<std::string>() + ", " +
+         std::to_string(result["cycles"].get<long>()) + " cycles, " +
+         std::to_string(c.disturbance.pushes.size()) + " pushes, " +
+         std::to_string(result["samples"].size()) + " samples -> " + out;
 }
 
 std::string listText() {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "harness/loop/soak.h"
+
 namespace mpc {
 
 struct RunOutput {
@@ -27,6 +29,11 @@ std::string runSummary(const RunOutput& run);
 // Returns the path written.
 std::string solveCommand(const std::string& config_path, const std::vector<std::string>& solvers,
                          const std::vector<std::string>& overrides, const std::string& out);
+
+// mpcbench soak (harness/loop/soak.h): the samples to out (JSON); returns a
+// line for the terminal.
+std::string soakCommand(const std::string& config_path, std::vector<std::string> overrides,
+                        const std::string& out, const SoakOptions& options);
 
 // mpcbench list: solvers, scenarios, dynamics providers and models, one kind a line.
 std::string listText();

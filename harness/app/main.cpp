@@ -1,4 +1,4 @@
-// mpcbench: the command line over harness/commands.h. Exit codes: 0 done
+// mpcbench: the command line over harness/app/commands.h. Exit codes: 0 done
 // (a diverged run is a result), 1 a failure producing or writing a result,
 // 2 bad input (command line, config, --set, files), with a one-line message.
 #include <CLI/CLI.hpp>
@@ -7,10 +7,10 @@
 #include <iostream>
 #include <sstream>
 
-#include "harness/commands.h"
-#include "harness/config.h"
-#include "harness/render.h"
-#include "harness/soak.h"
+#include "harness/app/commands.h"
+#include "harness/app/config.h"
+#include "harness/app/render.h"
+#include "harness/loop/soak.h"
 #include "solvers/parameter_table.h"
 
 namespace {

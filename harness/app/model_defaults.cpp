@@ -1,11 +1,11 @@
-#include "harness/model_defaults.h"
+#include "harness/app/model_defaults.h"
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
-#include "harness/tasks/registry.h"
+#include "harness/loop/tasks/registry.h"
 
 namespace mpc {
 

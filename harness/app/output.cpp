@@ -1,4 +1,4 @@
-#include "harness/output.h"
+#include "harness/app/output.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "harness/config.h"
+#include "harness/app/config.h"
 
 namespace mpc {
 

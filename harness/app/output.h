@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "harness/metrics.h"
+#include "harness/loop/metrics.h"
 
 namespace mpc {
 

@@ -1,4 +1,4 @@
-#include "harness/render.h"
+#include "harness/app/render.h"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -22,8 +22,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "harness/config.h"
-#include "harness/output.h"
+#include "harness/app/config.h"
+#include "harness/app/output.h"
 #include "problems/model.h"
 
 extern char** environ;

@@ -11,8 +11,8 @@
 
 #include <string>
 
-#include "harness/config.h"
-#include "harness/open_loop.h"
+#include "harness/app/config.h"
+#include "harness/loop/open_loop.h"
 #include "solvers/registry.h"
 
 namespace mpc {

@@ -1,4 +1,4 @@
-#include "harness/build_info.h"
+#include "harness/loop/build_info.h"
 
 #include <fstream>
 #include <string>

@@ -1,11 +1,11 @@
-#include "harness/calibration.h"
+#include "harness/loop/calibration.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "harness/metrics.h"
+#include "harness/loop/metrics.h"
 
 namespace mpc {
 

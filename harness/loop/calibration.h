@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "harness/config.h"
-#include "harness/controller.h"  // SampledProblem
+#include "harness/loop/settings.h"
+#include "harness/loop/controller.h"  // SampledProblem
 #include "solvers/solver.h"
 
 namespace mpc {

@@ -1,4 +1,4 @@
-#include "harness/closed_loop.h"
+#include "harness/loop/closed_loop.h"
 
 #include <unistd.h>
 
@@ -8,11 +8,11 @@
 #include <cstdio>
 #include <functional>
 
-#include "harness/build_info.h"
-#include "harness/calibration.h"
-#include "harness/controller.h"
-#include "harness/plant.h"
-#include "harness/scenario.h"
+#include "harness/loop/build_info.h"
+#include "harness/loop/calibration.h"
+#include "harness/loop/controller.h"
+#include "harness/loop/plant.h"
+#include "harness/loop/scenario.h"
 #include "solvers/budget.h"
 
 namespace mpc {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "harness/config.h"
-#include "harness/metrics.h"
+#include "harness/loop/settings.h"
+#include "harness/loop/metrics.h"
 
 namespace mpc {
 

@@ -1,9 +1,9 @@
-#include "harness/controller.h"
+#include "harness/loop/controller.h"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "harness/scenario.h"
+#include "harness/loop/scenario.h"
 #include "solvers/budget.h"
 #include "solvers/registry.h"
 

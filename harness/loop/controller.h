@@ -9,7 +9,7 @@
 
 #include <memory>
 
-#include "harness/config.h"
+#include "harness/loop/settings.h"
 #include "solvers/solver.h"
 
 namespace mpc {
@@ -40,7 +40,7 @@ class Controller {
   const SolveResult* reset(const VecRef& x0);
 
   // equal_compute: the per-cycle count fitted to budget.wall_us
-  // (harness/calibration.h); update() throws until it is set. Throws
+  // (harness/loop/calibration.h); update() throws until it is set. Throws
   // std::invalid_argument when iterations < 1, std::logic_error in another mode.
   void setIterations(int iterations);
 
@@ -56,7 +56,7 @@ class Controller {
   // std::invalid_argument when t or x is not finite or x is not nx long.
   const Vec& update(double t, const VecRef& x);
 
-  // What a timed solve repeats (harness/calibration.h): the sampled problem
+  // What a timed solve repeats (harness/loop/calibration.h): the sampled problem
   // posed from a reset solver state, without a warm-up and without
   // delivering; then solve() under a budget of the caller's.
   void pose(const SampledProblem& problem);

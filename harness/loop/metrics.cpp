@@ -1,4 +1,4 @@
-#include "harness/metrics.h"
+#include "harness/loop/metrics.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,13 +1,13 @@
-#include "harness/open_loop.h"
+#include "harness/loop/open_loop.h"
 
 #include <algorithm>
 #include <limits>
 
-#include "harness/build_info.h"
-#include "harness/calibration.h"
-#include "harness/controller.h"
-#include "harness/metrics.h"
-#include "harness/scenario.h"
+#include "harness/loop/build_info.h"
+#include "harness/loop/calibration.h"
+#include "harness/loop/controller.h"
+#include "harness/loop/metrics.h"
+#include "harness/loop/scenario.h"
 #include "solvers/registry.h"
 
 namespace mpc {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/config.h"
+#include "harness/loop/settings.h"
 #include "solvers/solver.h"
 
 namespace mpc {

@@ -1,4 +1,4 @@
-#include "harness/plant.h"
+#include "harness/loop/plant.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

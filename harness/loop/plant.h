@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/config.h"
+#include "harness/loop/settings.h"
 
 namespace mpc {
 

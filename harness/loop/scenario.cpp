@@ -1,4 +1,4 @@
-#include "harness/scenario.h"
+#include "harness/loop/scenario.h"
 
 #include <algorithm>
 #include <optional>

@@ -1,11 +1,11 @@
 // The scenarios as functions of time: the task the end-effector follows
-// (harness/tasks/), the authors' weight schedule around its start, and the
+// (harness/loop/tasks/), the authors' weight schedule around its start, and the
 // pushes on the disturbance body.
 #pragma once
 
 #include <Eigen/Core>
 
-#include "harness/config.h"
+#include "harness/loop/settings.h"
 
 namespace mpc {
 

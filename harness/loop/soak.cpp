@@ -1,4 +1,4 @@
-#include "harness/soak.h"
+#include "harness/loop/soak.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -8,11 +8,9 @@
 #include <cstdlib>
 #include <random>
 
-#include "harness/build_info.h"
-#include "harness/closed_loop.h"
-#include "harness/config.h"
-#include "harness/metrics.h"
-#include "harness/output.h"
+#include "harness/loop/build_info.h"
+#include "harness/loop/closed_loop.h"
+#include "harness/loop/metrics.h"
 #include "solvers/budget.h"
 
 namespace mpc {
@@ -37,25 +35,6 @@ double residentKb() {
   (void)std::strtol(text, &end, 10);  // the total program size
   const long resident = std::strtol(end, nullptr, 10);
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1024;
-}
-
-// The random pushes as the config's JSON, inside [first_s, duration_s).
-nlohmann::json randomPushes(unsigned seed, double first_s, double duration_s) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> gap(1.5, 4.5), length(0.05, 0.5), magnitude(5, 40);
-  std::normal_distribution<double> normal;
-  nlohmann::json pushes = nlohmann::json::array();
-  for (double t = first_s + gap(rng);; t += gap(rng)) {
-    const double d = length(rng);
-    if (t + d > duration_s) break;
-    Eigen::Vector3d direction;
-    do
-      for (int i = 0; i < 3; ++i) direction[i] = normal(rng);  // in order: deterministic
-    while (direction.norm() < 1e-9);
-    const Eigen::Vector3d f = magnitude(rng) * direction.normalized();
-    pushes.push_back({{"start_s", t}, {"duration_s", d}, {"force_n", {f.x(), f.y(), f.z()}}});
-  }
-  return pushes;
 }
 
 // Collects a window of cycles and closes it into a sample every `every` cycles.
@@ -121,22 +100,30 @@ nlohmann::json samplesJson(const std::vector<Sample>& samples) {
 
 }  // namespace
 
-std::string soakCommand(const std::string& config_path, std::vector<std::string> overrides,
-                        const std::string& out, const SoakOptions& soak) {
-  const unsigned seed = soak.seed;
-  const double sample_s = soak.sample_s;
-  checkOutputPath(out, "--out");
-  // Loaded once for the run's duration and task start, then again with the
-  // pushes, so that they are checked as any config's.
-  const Config base = loadConfig(config_path, overrides);
-  if (!(sample_s > 0 && sample_s <= base.duration_s))
-    throw InputError("--sample-s: must be in (0, duration_s = " +
-                     std::to_string(base.duration_s) + "] (got " + std::to_string(sample_s) + ")");
-  overrides.push_back("disturbance.pushes=" +
-                      randomPushes(seed, base.task.start_s, base.duration_s).dump());
-  const Config c = loadConfig(config_path, overrides);
+nlohmann::json randomPushes(unsigned seed, double first_s, double duration_s) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> gap(1.5, 4.5), length(0.05, 0.5), magnitude(5, 40);
+  std::normal_distribution<double> normal;
+  nlohmann::json pushes = nlohmann::json::array();
+  for (double t = first_s + gap(rng);; t += gap(rng)) {
+    const double d = length(rng);
+    if (t + d > duration_s) break;
+    Eigen::Vector3d direction;
+    do
+      for (int i = 0; i < 3; ++i) direction[i] = normal(rng);  // in order: deterministic
+    while (direction.norm() < 1e-9);
+    const Eigen::Vector3d f = magnitude(rng) * direction.normalized();
+    pushes.push_back({{"start_s", t}, {"duration_s", d}, {"force_n", {f.x(), f.y(), f.z()}}});
+  }
+  return pushes;
+}
+
+nlohmann::json runSoak(const Config& c, const SoakOptions& soak) {
+  if (!(soak.sample_s > 0 && soak.sample_s <= c.duration_s))
+    throw InputError("--sample-s: must be in (0, duration_s = " + std::to_string(c.duration_s) +
+                     "] (got " + std::to_string(soak.sample_s) + ")");
   const double dt = c.arm->mj()->opt.timestep;
-  const long every = std::max<long>(1, std::lround(sample_s / dt));
+  const long every = std::max<long>(1, std::lround(soak.sample_s / dt));
   Sampler sampler(every, cycleCount(c.duration_s, dt));
   RunOptions options;
   options.progress = true;
@@ -151,7 +138,7 @@ std::string soakCommand(const std::string& config_path, std::vector<std::string>
                            {"status", loop.diverged ? "diverged" : "ok"},
                            {"cycles", loop.cycles},
                            {"plant_timestep_s", dt},
-                           {"seed", seed},
+                           {"seed", soak.seed},
                            {"pushes", c.disturbance.pushes.size()},
                            {"sample_s", every * dt},
                            {"sampled_in", "simulated time"},
@@ -167,11 +154,7 @@ std::string soakCommand(const std::string& config_path, std::vector<std::string>
     result["diverged_at_cycle"] = loop.diverged_at;
     result["divergence"] = loop.cause;
   }
-  writeFilesAtomically({{out, stampResult(result, "soak").dump(2) + "\n"}});
-  return runLabel(c) + ": " + result["status"].get<std::string>() + ", " +
-         std::to_string(loop.cycles) + " cycles, " + std::to_string(c.disturbance.pushes.size()) +
-         " pushes, " + std::to_string(sampler.samples().size()) + " samples -> " + out;
+  return result;
 }
 
 }  // namespace mpc
-

@@ -15,8 +15,9 @@
 // reserved before the loop.
 #pragma once
 
-#include <string>
-#include <vector>
+#include <nlohmann/json.hpp>
+
+#include "harness/loop/settings.h"
 
 namespace mpc {
 
@@ -25,10 +26,13 @@ struct SoakOptions {
   double sample_s = 10;  // simulated seconds per sample
 };
 
-// Writes the samples to out (JSON); returns a line for the terminal. Throws
-// InputError on bad input (before the run), std::runtime_error when the
-// result cannot be written.
-std::string soakCommand(const std::string& config_path, std::vector<std::string> overrides,
-                        const std::string& out, const SoakOptions& options);
+// The random pushes as the config's disturbance.pushes (JSON), drawn from
+// the seed inside [first_s, duration_s).
+nlohmann::json randomPushes(unsigned seed, double first_s, double duration_s);
+
+// The soak's result (kind "soak", not yet stamped): config's run, with its
+// pushes already replaced by randomPushes, sampled. Throws InputError when
+// sample_s is outside (0, duration_s], before the run.
+nlohmann::json runSoak(const Config& config, const SoakOptions& options);
 
 }  // namespace mpc

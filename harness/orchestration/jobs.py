@@ -2,7 +2,7 @@
 
 Usage: python3 harness/orchestration jobs [FILE]   (default configs/reproduce.jobs)
 
-Prints one job line a line (the format harness/run_job.sh runs: {mpcbench}
+Prints one job line a line (the format harness/orchestration/run_job.sh runs: {mpcbench}
 and {out} substituted there), comments and blank lines dropped. A line
 `sweep SWEEP.json` stands for that sweep's runs (harness/orchestration/sweep.py
 expands it, each run into {out}/NAME.json), so a study of many similar runs

@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # make reproduce: the paper's experiments, figures and a report from one command.
 #
-# Usage: harness/reproduce.sh MPCBENCH OUTDIR
+# Usage: harness/orchestration/reproduce.sh MPCBENCH OUTDIR
 #
 # Runs the jobs of configs/reproduce.jobs (its sweep lines expanded by
 # harness/orchestration/jobs.py) in parallel on the local cores (GNU
 # parallel), each into OUTDIR/runs/ and skipped when up to date (see
-# harness/run_job.sh); draws the figures into OUTDIR/figures/ (PNG and PDF);
+# harness/orchestration/run_job.sh); draws the figures into OUTDIR/figures/ (PNG and PDF);
 # renders videos of the disturbance runs (AGD | DDP) and of the AGD circle into
 # OUTDIR/videos/ and the frames at the pushes into OUTDIR/figures/push_frames.png
 # (mpcbench render, ffmpeg); writes OUTDIR/REPORT.md (plots/report.py) and
@@ -37,13 +37,13 @@
 set -euo pipefail
 
 if [[ $# -ne 2 ]]; then
-  echo "usage: harness/reproduce.sh MPCBENCH OUTDIR" >&2
+  echo "usage: harness/orchestration/reproduce.sh MPCBENCH OUTDIR" >&2
   exit 2
 fi
 [[ -x $1 ]] || { echo "reproduce: $1: no such executable (make build)" >&2; exit 2; }
 mpcbench=$(realpath "$1")
 outdir=$(realpath -m "$2")
-root=$(cd "$(dirname "$0")/.." && pwd)
+root=$(cd "$(dirname "$0")/../.." && pwd)
 python=${PYTHON:-/usr/bin/python3}
 jobs_file=${REPRODUCE_JOBS:-configs/reproduce.jobs}
 runs=$outdir/runs figs=$outdir/figures
@@ -56,7 +56,7 @@ jobs=$("$python" harness/orchestration jobs "$jobs_file") || exit 2
 echo "reproduce: $(wc -l <<< "$jobs") jobs of $jobs_file on $(nproc) cores -> $runs"
 start=$SECONDS
 if ! echo "$jobs" |
-  parallel --will-cite --halt soon,fail=1 -j "$(nproc)" harness/run_job.sh "$mpcbench" "$runs" {}; then
+  parallel --will-cite --halt soon,fail=1 -j "$(nproc)" harness/orchestration/run_job.sh "$mpcbench" "$runs" {}; then
   echo "reproduce: a job failed (named above); no figures or report written" >&2
   exit 1
 fi

@@ -1,6 +1,6 @@
 """Result files: what each is ("kind"), its layout's version ("schema"), read and written whole.
 
-mpcbench writes the kinds run, solve and soak (harness/output.h, kResultSchemas;
+mpcbench writes the kinds run, solve and soak (harness/app/output.h, kResultSchemas;
 `mpcbench list --json` prints them as result_kinds); the scripts here write
 sweep (sweep.json) and tuning (tuning.json). A reader names the kind it
 expects and gets the document or a one-line ResultError naming the file and

@@ -12,7 +12,7 @@ the key "base" in an axis value names the run's config file instead of the sweep
 the key "name" the value's part of the run names; "name": "robots-{robot}-{solver}" at the top
 names each run by its axes' parts, as configs/sweeps/robots.json does).
 Each run is one job line in the format of configs/reproduce.jobs, written to
-DIR/jobs.txt, run from the repository root through harness/run_job.sh with
+DIR/jobs.txt, run from the repository root through harness/orchestration/run_job.sh with
 GNU parallel on the local cores (results in DIR/runs/, a job that is up to
 date skipped), then collected into DIR/sweep.csv and DIR/sweep.json, one row
 per run: its axis values, headline metrics and the file's extra "columns".
@@ -308,7 +308,7 @@ lookup = results.lookup
 def result(run, runs_dir, mpcbench):
     """A run's metrics, or None when it has no up-to-date result.
 
-    A result counts only beside its stamp (harness/run_job.sh writes it, whole,
+    A result counts only beside its stamp (harness/orchestration/run_job.sh writes it, whole,
     after the job succeeded) for this very command: a job killed midway, or
     one of an earlier sweep under the same name, has none. An up-to-date file
     that is not a run's metrics raises results.ResultError.
@@ -374,7 +374,7 @@ def run_lines(sweep, runs, runs_dir, mpcbench, jobs):
     workers runs each line's next run once its previous one finished below
     the cut (later lines wait in order). After a failure no new run starts.
     """
-    script = os.path.join(ROOT, "harness", "run_job.sh")
+    script = os.path.join(ROOT, "harness", "orchestration", "run_job.sh")
     if not sweep["cut"]:
         return subprocess.run(
             ["parallel", "--will-cite", "--halt", "soon,fail=1", "-j", str(jobs), script,

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # make test-slurm: the distributed path of a sweep tested on a real Slurm.
 #
-# Usage: harness/test_slurm.sh MPCBENCH   (as root, from anywhere)
+# Usage: harness/orchestration/test_slurm.sh MPCBENCH   (as root, from anywhere)
 #
 # Installs slurm-wlm and munge from Debian when they are missing, starts a
 # one-node cluster on this machine (munged, slurmctld and slurmd with a
@@ -11,9 +11,9 @@
 # column. The daemons it started are stopped on exit, whatever happened.
 set -euo pipefail
 
-[[ $# -eq 1 && -x $1 ]] || { echo "usage: harness/test_slurm.sh MPCBENCH" >&2; exit 2; }
+[[ $# -eq 1 && -x $1 ]] || { echo "usage: harness/orchestration/test_slurm.sh MPCBENCH" >&2; exit 2; }
 mpcbench=$(realpath "$1")
-root=$(cd "$(dirname "$0")/.." && pwd)
+root=$(cd "$(dirname "$0")/../.." && pwd)
 python=${PYTHON:-/usr/bin/python3}
 sweep_file=configs/sweeps/tiny.json
 cd "$root"
@@ -100,7 +100,7 @@ local_dir=$tmp/local slurm_dir=$tmp/slurm
 n=$(wc -l < "$slurm_dir/jobs.txt")
 # One array task per job line, as README.md shows for an existing cluster.
 sbatch --wait --array="1-$n" --chdir="$root" --output="$slurm_dir/task-%a.out" \
-  --wrap "harness/run_job.sh '$mpcbench' '$slurm_dir/runs' \"\$(sed -n \"\${SLURM_ARRAY_TASK_ID}p\" '$slurm_dir/jobs.txt')\""
+  --wrap "harness/orchestration/run_job.sh '$mpcbench' '$slurm_dir/runs' \"\$(sed -n \"\${SLURM_ARRAY_TASK_ID}p\" '$slurm_dir/jobs.txt')\""
 "$python" harness/orchestration sweep "$sweep_file" --mpcbench "$mpcbench" --out "$slurm_dir" --collect-only
 "$python" - "$local_dir/sweep.json" "$slurm_dir/sweep.json" <<'EOF'
 import json, sys

@@ -19,7 +19,7 @@ namespace mpc {
 // The authors' weights. Their OCP library multiplies every terminal weight by
 // dt, hence the derived defaults; the tracking weights of the circle (set when
 // it starts) are not. The two phases' tracking weights are applied to the
-// nodes by the task (harness/scenario.cpp).
+// nodes by the task (harness/loop/scenario.cpp).
 struct CostWeights {
   double ee_tracking = 30.0;                   // running nodes, from the task's start
   double ee_tracking_terminal = 30.0;          // terminal node, from the task's start

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "harness/config.h"
-#include "harness/tasks/trajectory.h"
+#include "harness/app/config.h"
+#include "harness/loop/tasks/trajectory.h"
 #include "problems/model.h"
 
 namespace mpc::fuzz {

@@ -1,4 +1,4 @@
-#include "harness/tasks/circle.h"
+#include "harness/loop/tasks/circle.h"
 
 #include <cmath>
 

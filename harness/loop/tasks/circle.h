@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "harness/tasks/task.h"
+#include "harness/loop/tasks/task.h"
 #include "problems/params.h"
 
 namespace mpc {

@@ -1,4 +1,4 @@
-#include "harness/tasks/figure_eight.h"
+#include "harness/loop/tasks/figure_eight.h"
 
 #include <cmath>
 

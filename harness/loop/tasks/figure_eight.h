@@ -1,6 +1,6 @@
 // A figure eight in a plane: the lemniscate of Gerono through the start point
 // p0 (the key `center_m`, where the two lobes cross), a wide along `across`
-// and a/2 along `up` (the plane's basis, harness/tasks/task.h),
+// and a/2 along `up` (the plane's basis, harness/loop/tasks/task.h),
 //   p(s) = p0 + a sin(phi) across + (a/2) sin(2 phi) up,  phi = 2 pi s / T,
 // so that, in the plane, a^2 y^2 = x^2 (a^2 - x^2). Each half period runs one
 // lobe, from p0 back to p0 (with the speed it started with: it does not stop).
@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "harness/tasks/task.h"
+#include "harness/loop/tasks/task.h"
 #include "problems/params.h"
 
 namespace mpc {

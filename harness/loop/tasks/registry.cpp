@@ -1,9 +1,9 @@
-#include "harness/tasks/registry.h"
+#include "harness/loop/tasks/registry.h"
 
-#include "harness/tasks/circle.h"
-#include "harness/tasks/figure_eight.h"
-#include "harness/tasks/trajectory.h"
-#include "harness/tasks/waypoints.h"
+#include "harness/loop/tasks/circle.h"
+#include "harness/loop/tasks/figure_eight.h"
+#include "harness/loop/tasks/trajectory.h"
+#include "harness/loop/tasks/waypoints.h"
 
 namespace mpc {
 

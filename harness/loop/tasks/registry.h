@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/tasks/task.h"
+#include "harness/loop/tasks/task.h"
 #include "problems/params.h"
 #include "problems/registry.h"
 
@@ -15,7 +15,7 @@ namespace mpc {
 // The type of a task object without `task.type` (nor one in the model's defaults).
 inline const char* const kDefaultTaskType = "circle";
 
-// One line of harness/tasks/registry.cpp's table.
+// One line of harness/loop/tasks/registry.cpp's table.
 struct TaskType {
   const char* name;  // the task object's "type"
   // Reads the type's own keys (relative file names resolve against base_dir).

@@ -1,4 +1,4 @@
-#include "harness/tasks/task.h"
+#include "harness/loop/tasks/task.h"
 
 #include <cmath>
 #include <stdexcept>

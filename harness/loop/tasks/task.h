@@ -1,6 +1,6 @@
 // A task: where the end effector should be (and, optionally, how it should be
 // oriented) s seconds after the task's start. The harness's schedule
-// (harness/scenario.h) holds the start point position(0) before the start and
+// (harness/loop/scenario.h) holds the start point position(0) before the start and
 // samples the task per node after it; a task type is a file pair here and a
 // line in registry.cpp, with its own keys (configs/README.md, "Tasks").
 #pragma once

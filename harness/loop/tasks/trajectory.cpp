@@ -1,4 +1,4 @@
-#include "harness/tasks/trajectory.h"
+#include "harness/loop/tasks/trajectory.h"
 
 #include <algorithm>
 #include <cmath>

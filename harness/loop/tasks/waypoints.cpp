@@ -1,4 +1,4 @@
-#include "harness/tasks/waypoints.h"
+#include "harness/loop/tasks/waypoints.h"
 
 #include <algorithm>
 #include <limits>

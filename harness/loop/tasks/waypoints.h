@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "harness/tasks/task.h"
+#include "harness/loop/tasks/task.h"
 #include "problems/params.h"
 
 namespace mpc {
