@@ -43,9 +43,9 @@ std::string describeRange(const Range& r) {
   };
   std::string text;
   if (r.max_key.empty() && std::isinf(r.max))
-    text = ">= " + bound(r.min_key, r.min);
+    text = (r.open_min ? "> " : ">= ") + bound(r.min_key, r.min);
   else
-    text = "[" + bound(r.min_key, r.min) + ", " + bound(r.max_key, r.max) +
+    text = (r.open_min ? "(" : "[") + bound(r.min_key, r.min) + ", " + bound(r.max_key, r.max) +
            (r.open_max ? ")" : "]");
   if (!r.min_key.empty() || !r.max_key.empty()) text += ", the default lifted into it";
   if (!r.not_below_key.empty()) text += ", >= `" + r.not_below_key + "`";
@@ -61,6 +61,24 @@ std::string listed(const std::vector<std::string>& names, const std::string& ope
   return text;
 }
 }  // namespace
+
+std::string markdownRow(const std::vector<std::string>& cells) {
+  std::string text = "|";
+  for (const std::string& c : cells) {
+    if (c.empty()) {
+      text += " |";
+      continue;
+    }
+    text += " ";
+    for (char ch : c) text += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    text += " |";
+  }
+  return text + "\n";
+}
+
+std::string defaultCell(const FieldDoc& f) {
+  return f.default_text.empty() ? "`" + showValue(f.default_value) + "`" : f.default_text;
+}
 
 std::string describeChoice(const std::vector<std::string>& names) {
   return listed(names, "`\"", "\"`");

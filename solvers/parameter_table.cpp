@@ -7,22 +7,8 @@
 namespace mpc {
 
 namespace {
-// A markdown table's cell: a | inside it would end the cell.
-std::string cell(const std::string& text) {
-  std::string out;
-  for (char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
-  return out;
-}
-
-std::string line(const std::vector<std::string>& cells) {
-  std::string text = "|";
-  for (const std::string& c : cells) text += c.empty() ? " |" : " " + cell(c) + " |";
-  return text + "\n";
-}
-
 std::string row(const std::string& solver, const FieldDoc& f) {
-  return line({solver, "`" + f.key + "`", "`" + showValue(f.default_value) + "`", f.range, f.unit,
-               f.doc + "."});
+  return markdownRow({solver, "`" + f.key + "`", defaultCell(f), f.range, f.unit, f.doc + "."});
 }
 
 const FieldDoc* find(const std::vector<FieldDoc>& fields, const std::string& key) {
@@ -64,7 +50,7 @@ std::string solverParameterTable() {
                                     ? "`" + part.owner + "`'s keys"
                                     : "the " + part.owner + "'s keys as for `" +
                                           earlier->solver + "`";
-      table += line({solver, "", "", "", "", whose + (changed.empty() ? "." : ", but:")});
+      table += markdownRow({solver, "", "", "", "", whose + (changed.empty() ? "." : ", but:")});
       solver.clear();
       for (const FieldDoc& f : changed) table += row("", f);
     }

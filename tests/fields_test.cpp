@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 namespace mpc {
 namespace {
 
@@ -66,13 +69,92 @@ TEST(Fields, ABoundFromAnotherKeyLiftsTheDefault) {
 TEST(Fields, DocsShowEachRow) {
   const std::vector<FieldDoc> docs = toyFields().docs();
   ASSERT_EQ(docs.size(), 7u);
-  EXPECT_EQ(docs[0], (FieldDoc{"low", 1.0, "[0.5, 10]", "m", "the floor"}));
+  EXPECT_EQ(docs[0], (FieldDoc{"low", 1.0, "[0.5, 10]", "m", "the floor", ""}));
   EXPECT_EQ(docs[1].range, "[`low`, 10], the default lifted into it");
   EXPECT_EQ(docs[2].range, "[0, 1)");
   EXPECT_EQ(docs[3].range, ">= 0, >= `low`");
   EXPECT_EQ(docs[4].range, "integer in [0, 10]");
   EXPECT_EQ(docs[6].range, "`\"slow\"` or `\"fast\"`");
   EXPECT_EQ(docs[6].default_value, "fast");
+}
+
+// A struct whose sections nest, read by accessors, with a derived default,
+// a section and a list of entries, as the config's tables are.
+struct Entry {
+  double at = 0;
+};
+struct Nested {
+  double span = 0;
+  struct {
+    double step = 0;
+    std::string name;
+  } inner;
+  std::vector<Entry> entries;
+};
+
+const FieldTable<Nested>& nestedFields() {
+  static const FieldTable<Entry> entry =
+      FieldTable<Entry>().number("at", &Entry::at, 0, atLeast(0), "s", "when");
+  static const auto table =
+      FieldTable<Nested>()
+          .number("span", MPC_FIELD(span), 4, positiveUpTo(10), "s", "how long")
+          .section("inner",
+                   FieldTable<Nested>()
+                       .number("step", MPC_FIELD(inner.step),
+                               {"`span` / 2", [](const Nested& n) { return n.span / 2; }},
+                               atLeast(0), "s", "a step")
+                       .text("name", MPC_FIELD(inner.name), std::string("x"), "a name"),
+                   [](Params& p, Nested& n) {
+                     if (n.inner.step > n.span) throw std::invalid_argument(p.keyPath("step"));
+                   })
+          .list({"entries", nlohmann::json::array(), "", "", "a list", ""}, entry,
+                [](Params& p, Nested& n) {
+                  const nlohmann::json& list = p.raw("entries");
+                  for (size_t i = 0; i < list.size(); ++i)
+                    n.entries.push_back(entry.read(list[i], p.keyPath("entries") + "[" +
+                                                                std::to_string(i) + "]"));
+                },
+                [](const Nested& n, nlohmann::json& j) {
+                  j["entries"] = nlohmann::json::array();
+                  for (const Entry& e : n.entries) j["entries"].push_back(entry.write(e));
+                });
+  return table;
+}
+
+std::string nestedError(const nlohmann::json& j) {
+  try {
+    nestedFields().read(j, "n");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Fields, SectionsListsAndDerivedDefaultsReadWriteAndDocument) {
+  const Nested n = nestedFields().read({{"span", 6}, {"entries", {{{"at", 1}}}}}, "n");
+  EXPECT_EQ(n.inner.step, 3);  // derived from the span read before it
+  EXPECT_EQ(n.inner.name, "x");
+  ASSERT_EQ(n.entries.size(), 1u);
+  EXPECT_EQ(n.entries[0].at, 1);
+  const nlohmann::json written = nestedFields().write(n);
+  EXPECT_EQ(written, (nlohmann::json{{"span", 6.0},
+                                     {"inner", {{"step", 3.0}, {"name", "x"}}},
+                                     {"entries", {{{"at", 1.0}}}}}));
+  EXPECT_EQ(nestedFields().write(nestedFields().read(written, "n")), written);
+
+  EXPECT_EQ(nestedError({{"span", 0}}), "n.span: must be in (0, 10] (got 0)");
+  EXPECT_EQ(nestedError({{"inner", {{"stp", 1}}}}), "n.inner.stp: unknown key");
+  EXPECT_EQ(nestedError({{"inner", {{"step", 5}}}}), "n.inner.step");  // the section's check
+  EXPECT_EQ(nestedError({{"entries", {{{"at", -1}}}}}), "n.entries[0].at: must be in [0, inf] (got -1)");
+
+  std::vector<std::string> keys;
+  for (const FieldDoc& d : nestedFields().docs()) keys.push_back(d.key);
+  EXPECT_EQ(keys, (std::vector<std::string>{"span", "inner.step", "inner.name", "entries",
+                                            "entries[i].at"}));
+  const std::vector<FieldDoc> docs = nestedFields().docs();
+  EXPECT_EQ(docs[0].range, "(0, 10]");
+  EXPECT_TRUE(docs[1].default_value.is_null());
+  EXPECT_EQ(docs[1].default_text, "`span` / 2");
 }
 
 TEST(Fields, NumbersShowAsOneWritesThem) {

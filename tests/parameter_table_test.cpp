@@ -2,40 +2,27 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "solvers/registry.h"
+#include "tests/readme_support.h"
 
 namespace mpc {
 namespace {
 
-const char kBegin[] = "<!-- solver-params:begin -->\n";
-const char kEnd[] = "<!-- solver-params:end -->";
-
-// The text between the markers; "" when they are missing.
-std::string betweenMarkers(const std::string& text) {
-  const size_t begin = text.find(kBegin), end = text.find(kEnd);
-  if (begin == std::string::npos || end == std::string::npos || end < begin) return "";
-  return text.substr(begin + sizeof kBegin - 1, end - begin - (sizeof kBegin - 1));
-}
-
 TEST(ParameterTable, ConfigsReadmeIsTheGeneratedTable) {
-  std::ifstream in(std::string(MPC_SOURCE_DIR) + "/configs/README.md");
-  ASSERT_TRUE(in) << "configs/README.md";
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string readme = betweenMarkers(text.str());
-  ASSERT_FALSE(readme.empty()) << "configs/README.md lacks " << kBegin << " ... " << kEnd;
+  const std::string readme = test::betweenMarkers(test::configsReadme(), "solver-params");
+  ASSERT_FALSE(readme.empty()) << "configs/README.md lacks its solver-params markers";
   EXPECT_EQ(readme, solverParameterTable())
       << "configs/README.md's solver parameters differ from the solvers' field tables: "
          "paste `mpcbench list --params-markdown` between the markers";
 }
 
 TEST(ParameterTable, MarkersFindTheirTextOnly) {
-  EXPECT_EQ(betweenMarkers(std::string("a\n") + kBegin + "| x |\n" + kEnd + "\nb"), "| x |\n");
-  EXPECT_EQ(betweenMarkers(std::string(kEnd) + kBegin), "");
+  const std::string b = test::beginMarker("x"), e = test::endMarker("x");
+  EXPECT_EQ(test::betweenMarkers("a\n" + b + "| x |\n" + e + "\nb", "x"), "| x |\n");
+  EXPECT_EQ(test::betweenMarkers(e + b, "x"), "");
+  EXPECT_EQ(test::betweenMarkers(b + e, "y"), "");
 }
 
 // The documented keys and defaults are what parameters() writes: every key,

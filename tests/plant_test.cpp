@@ -129,7 +129,6 @@ TEST(Plant, PlantModelIsItsOwnFileUnderTheOcpsModel) {
   const RunResult run =
       runClosedLoop(shortCircle(0.3, {"plant.model=../problems/models/iiwa14.xml"}));
   EXPECT_EQ(run.metrics["status"], "ok");
-  EXPECT_EQ(run.metrics["config"]["plant"]["model"], c.plant_arm->path());
 }
 
 // The plant replaces the OCP's model joint for joint: another arm is refused at
@@ -268,7 +267,6 @@ TEST(Plant, SeededNoiseRunsAreReproducibleAndTheSeedMatters) {
   for (size_t i = 0; i < a.cycles.size(); ++i) ASSERT_EQ(a.cycles[i].ee_m, b.cycles[i].ee_m);
   EXPECT_NE(a.cycles.back().ee_m, c.cycles.back().ee_m);
   EXPECT_NE(a.cycles.back().ee_m, exact.cycles.back().ee_m);
-  EXPECT_EQ(a.metrics["config"]["plant"]["seed"], 1);
 }
 
 TEST(Plant, PerDofValuesTakeOneNumberOrOnePerDofAndNameTheirKey) {

@@ -36,6 +36,7 @@ RunOutput runCommand(const std::string& config_path, const std::vector<std::stri
   RunOptions options;
   options.progress = progress;
   RunResult run = runClosedLoop(config, options);
+  run.metrics["config"] = toJson(config);
   run.metrics["time_series"] = std::filesystem::path(result.time_series_path).filename().string();
   run.metrics["solver_roles"] = solverRoles(config.solver.name);
   stampResult(run.metrics, "run");
@@ -70,6 +71,7 @@ std::string solveCommand(const std::string& config_path, const std::vector<std::
   checkOutputPath(path, "--out");
   const Config config = loadConfig(config_path, overrides);
   nlohmann::json result = compareSolvers(config, solvers.empty() ? solverNames() : solvers);
+  result["config"] = toJson(config);
   writeFilesAtomically({{path, stampResult(result, "solve").dump(2) + "\n"}});
   return path;
 }
@@ -134,6 +136,7 @@ std::string soakCommand(const std::string& config_path, std::vector<std::string>
                       randomPushes(options.seed, base.task.start_s, base.duration_s).dump());
   const Config c = loadConfig(config_path, overrides);
   nlohmann::json result = runSoak(c, options);
+  result["config"] = toJson(c);
   writeFilesAtomically({{out, stampResult(result, "soak").dump(2) + "\n"}});
   return runLabel(c) + ": " + result["status"].get<std::string>() + ", " +
          std::to_string(result["cycles"].get<long>()) + " cycles, " +

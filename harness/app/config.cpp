@@ -10,6 +10,7 @@
 #include "harness/app/model_defaults.h"
 #include "harness/loop/plant.h"
 #include "problems/costs/terms.h"
+#include "problems/fields.h"
 #include "problems/keys.h"
 #include "problems/params.h"
 #include "solvers/registry.h"
@@ -32,22 +33,6 @@ std::vector<Push> defaultPushes() {
 
 using keys::fail;
 using keys::show;
-
-template <size_t N>
-std::string joined(const char* const (&names)[N]) {
-  std::string s;
-  for (const char* n : names) s += (s.empty() ? "" : ", ") + std::string(n);
-  return s;
-}
-
-template <size_t N>
-std::string oneOf(Params& p, const std::string& key, const std::string& fallback,
-                  const char* const (&names)[N], const std::string& what) {
-  const std::string value = p.string(key, fallback);
-  for (const char* n : names)
-    if (value == n) return value;
-  fail(p.keyPath(key), "unknown " + what + " '" + value + "' (valid: " + joined(names) + ")");
-}
 
 using keys::positive;
 using keys::vector;
@@ -72,60 +57,55 @@ Vec perDof(Params& p, const std::string& key, int nv) {
   return v;
 }
 
-// The plant, after the OCP's model is loaded (the plant defaults to it) and
-// before the dynamics provider is made (ocp_mass_scale edits the OCP's model).
-void parsePlant(Params& p, const std::string& base_dir, Config& c) {
-  Params o = p.object("plant");
+// A key a model must give a value for, from its defaults file or the config.
+std::string noModelDefault(const Config& c) {
+  return "required: no default for the model " + c.model + " (its defaults file " +
+         modelDefaultsPath(c.model) + " has none, configs/README.md \"Model defaults\")";
+}
+
+nlohmann::json toJson(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+// A row's doc with a default no single value states.
+FieldDoc described(const std::string& key, const std::string& default_text,
+                   const std::string& range, const std::string& unit, const std::string& doc) {
+  return {key, nullptr, range, unit, doc, default_text};
+}
+
+// The plant's model, after the OCP's model is loaded (the plant defaults to it).
+void readPlantModel(Params& o, const std::string& base_dir, Config& c) {
   PlantConfig& plant = c.plant;
   const std::string model_key = o.keyPath("model");
   plant.model = o.has("model") ? resolvePath(o.string("model", ""), base_dir) : c.model;
-  std::shared_ptr<const ArmModel> base = c.arm;
-  if (plant.model != c.model) {
-    try {
-      base = ArmModel::load(plant.model, c.ee_site);
-    } catch (const std::exception& e) {
-      fail(model_key, e.what());
-    }
-    const mjModel *ocp = c.arm->mj(), *own = base->mj();
-    if (own->nv != ocp->nv)
-      fail(model_key, plant.model + " has " + std::to_string(own->nv) + " dofs, model " +
-                          c.model + " " + std::to_string(ocp->nv));
-    // One control cycle is one plant step and one step of the OCP's model's clock.
-    if (own->opt.timestep != ocp->opt.timestep)
-      fail(model_key, plant.model + " has timestep " + show(own->opt.timestep) + " s, model " +
-                          c.model + " " + show(ocp->opt.timestep) + " s");
+  c.plant_arm = c.arm;
+  if (plant.model == c.model) return;
+  try {
+    c.plant_arm = ArmModel::load(plant.model, c.ee_site);
+  } catch (const std::exception& e) {
+    fail(model_key, e.what());
   }
-  const int nv = c.arm->nv();
-  // One control cycle is one plant step and one step of the OCP's model's
-  // clock, so a new timestep retimes both models; the OCP's dt_s and horizon
-  // stay. The lower bound keeps a run's cycle records in memory.
-  const double model_dt = c.arm->mj()->opt.timestep;
-  plant.timestep_s = o.number("timestep_s", model_dt, 1e-5, 0.1);
-  const bool retimed = plant.timestep_s != model_dt;
-  plant.payload_kg = o.number("payload_kg", plant.payload_kg, 0, 1000);
-  plant.payload_offset_m = vector(o, "payload_offset_m", plant.payload_offset_m, 3);
-  for (int i = 0; i < 3; ++i)
-    if (!(std::abs(plant.payload_offset_m[i]) <= 10))
-      fail(o.keyPath("payload_offset_m") + "[" + std::to_string(i) + "]",
-           "must be in [-10, 10] (got " + show(plant.payload_offset_m[i]) + ")");
-  plant.frictionloss = perDof(o, "frictionloss", nv);
-  plant.damping = perDof(o, "damping", nv);
-  plant.armature = perDof(o, "armature", nv);
-  plant.ocp_mass_scale = positive(o, "ocp_mass_scale", plant.ocp_mass_scale, 100);
-  plant.measurement_delay_cycles =
-      o.integer("measurement_delay_cycles", plant.measurement_delay_cycles, 0, 10000);
-  plant.q_noise_std = o.number("q_noise_std", plant.q_noise_std, 0, kInf);
-  plant.v_noise_std = o.number("v_noise_std", plant.v_noise_std, 0, kInf);
-  plant.torque_delay_cycles = o.integer("torque_delay_cycles", plant.torque_delay_cycles, 0, 10000);
-  plant.torque_noise_std = o.number("torque_noise_std", plant.torque_noise_std, 0, kInf);
-  plant.seed = o.integer("seed", plant.seed, 0, std::numeric_limits<int>::max());
-  o.finish();
+  const mjModel *ocp = c.arm->mj(), *own = c.plant_arm->mj();
+  if (own->nv != ocp->nv)
+    fail(model_key, plant.model + " has " + std::to_string(own->nv) + " dofs, model " + c.model +
+                        " " + std::to_string(ocp->nv));
+  // One control cycle is one plant step and one step of the OCP's model's clock.
+  if (own->opt.timestep != ocp->opt.timestep)
+    fail(model_key, plant.model + " has timestep " + show(own->opt.timestep) + " s, model " +
+                        c.model + " " + show(ocp->opt.timestep) + " s");
+}
 
-  // Unedited, the plant shares the model it was loaded as.
+// The plant's edits, and the OCP model's, once every plant key is read and
+// before the dynamics provider is made (ocp_mass_scale edits the OCP's model).
+// Unedited, the plant shares the model it was loaded as.
+void editModels(Config& c) {
+  const PlantConfig& plant = c.plant;
+  const int nv = c.arm->nv();
+  const bool retimed = plant.timestep_s != c.arm->mj()->opt.timestep;
   const bool edited = retimed || plant.payload_kg > 0 || (plant.frictionloss.array() > 0).any() ||
                       (plant.damping.array() > 0).any() || (plant.armature.array() > 0).any();
-  c.plant_arm = base;
   if (edited) {
+    const std::shared_ptr<const ArmModel> base = c.plant_arm;
     const int body = base->mj()->site_bodyid[base->eeSite()];
     c.plant_arm = editedArm(*base, [&](mjModel* m) {
       m->opt.timestep = plant.timestep_s;
@@ -144,57 +124,151 @@ void parsePlant(Params& p, const std::string& base_dir, Config& c) {
     });
 }
 
-// A key a model must give a value for, from its defaults file or the config.
-std::string noModelDefault(const Config& c) {
-  return "required: no default for the model " + c.model + " (its defaults file " +
-         modelDefaultsPath(c.model) + " has none, configs/README.md \"Model defaults\")";
+// A per-dof row of the plant: one number for every dof or an array of nv.
+void perDofRow(FieldTable<Config>& t, const std::string& key, Vec PlantConfig::*member,
+               const std::string& unit, const std::string& doc) {
+  t.custom({key, 0, ">= 0, per dof", unit, doc, ""},
+           [=](Params& p, Config& c) { c.plant.*member = perDof(p, key, c.arm->nv()); },
+           [=](const Config& c, nlohmann::json& j) { j[key] = toJson(c.plant.*member); });
 }
 
-void parseModel(Params& p, const std::string& base_dir, Config& c) {
-  c.model = resolvePath(p.string("model", kDefaultModel), base_dir);
-  c.ee_site = p.string("ee_site", c.ee_site);
-  try {
-    c.arm = ArmModel::load(c.model, c.ee_site);
-  } catch (const std::exception& e) {
-    fail(p.keyPath("model"), e.what());
-  }
-  parsePlant(p, base_dir, c);
-  const DynamicsProviderType& provider =
-      keys::oneOf(p, "provider", c.provider, dynamicsProviders());
-  c.provider = provider.name;
-  try {
-    c.dynamics = provider.make(c.arm);
-  } catch (const std::exception& e) {
-    fail(p.keyPath("provider"), e.what());
-  }
+FieldTable<Config> plantTable(const std::string& base_dir) {
+  FieldTable<Config> t;
+  t.custom({"model", nullptr, "", "path",
+            "the plant's own MuJoCo model (relative paths as `model`): same number of dofs and "
+            "timestep as `model`, with the site `ee_site` and the body `disturbance.body`; the "
+            "OCP keeps `model`. E.g. `../problems/models/iiwa14.xml` (Menagerie's inertials) "
+            "under the authors' `iiwa14_authors.xml`: two published parameter sets of one arm",
+            "`model`"},
+           [=](Params& p, Config& c) { readPlantModel(p, base_dir, c); },
+           [](const Config& c, nlohmann::json& j) { j["model"] = c.plant.model; });
+  // One control cycle is one plant step and one step of the OCP's model's
+  // clock, so a new timestep retimes both models; the OCP's dt_s and horizon
+  // stay. The lower bound keeps a run's cycle records in memory.
+  t.number("timestep_s", MPC_FIELD(plant.timestep_s),
+           {"the model's `opt.timestep` (1 ms)",
+            [](const Config& c) { return c.arm->mj()->opt.timestep; }},
+           in(1e-5, 0.1), "s",
+           "the control cycle: the plant's integration step and the step of the OCP's model's "
+           "clock, both set to it (0.1 ms is 10 kHz). The OCP's `ocp.dt_s` and `ocp.horizon` "
+           "stay; times in seconds (`task.*`, pushes, `duration_s`) stay, so a run has "
+           "`duration_s / timestep_s` cycles; in `iterations` mode the deadline "
+           "`deadline_misses` counts against is this cycle, in the timed modes it stays "
+           "`solver.budget.wall_us` (set it to the cycle to ask whether the solver keeps up)");
+  t.number("payload_kg", MPC_FIELD(plant.payload_kg), 0, in(0, 1000), "kg",
+           "a point mass added to the plant's body that carries `ee_site` (`link7`) only: the "
+           "body's mass, centre of mass and inertia (parallel axes) change as the compiler would "
+           "make them; the OCP does not know it");
+  t.custom({"payload_offset_m", nlohmann::json::array({0, 0, 0}), "each in [-10, 10]", "m",
+            "where the point mass sits, in that body's frame (`ee` is at (0, 0, 0.04))", ""},
+           [](Params& p, Config& c) {
+             Eigen::Vector3d& at = c.plant.payload_offset_m;
+             at = vector(p, "payload_offset_m", at, 3);
+             for (int i = 0; i < 3; ++i)
+               if (!(std::abs(at[i]) <= 10))
+                 fail(p.keyPath("payload_offset_m") + "[" + std::to_string(i) + "]",
+                      "must be in [-10, 10] (got " + show(at[i]) + ")");
+           },
+           [](const Config& c, nlohmann::json& j) {
+             j["payload_offset_m"] = toJson(c.plant.payload_offset_m);
+           });
+  perDofRow(t, "frictionloss", &PlantConfig::frictionloss, "N m",
+            "dry joint friction (MuJoCo's `frictionloss`), added to the plant model's own: one "
+            "number for every dof or an array of nv");
+  perDofRow(t, "damping", &PlantConfig::damping, "N m s/rad",
+            "viscous joint damping, added to the plant model's own, per dof as `frictionloss`");
+  perDofRow(t, "armature", &PlantConfig::armature, "kg m^2",
+            "rotor inertia, added to the plant model's own, per dof as `frictionloss`");
+  t.number("ocp_mass_scale", MPC_FIELD(plant.ocp_mass_scale), 1, positiveUpTo(100), "",
+           "the OCP's link masses and inertias times this (the centres of mass stay); the plant "
+           "keeps the true ones");
+  t.integer("measurement_delay_cycles", MPC_FIELD(plant.measurement_delay_cycles), 0, 0, 10000,
+            "cycles",
+            "d: the solver of cycle i sees the plant's state of cycle i - d (before cycle 0: x0, "
+            "the arm at rest where it starts)");
+  t.number("q_noise_std", MPC_FIELD(plant.q_noise_std), 0, atLeast(0), "rad",
+           "the standard deviation of Gaussian noise added to each measured q");
+  t.number("v_noise_std", MPC_FIELD(plant.v_noise_std), 0, atLeast(0), "rad/s",
+           "the standard deviation of Gaussian noise added to each measured v");
+  t.integer("torque_delay_cycles", MPC_FIELD(plant.torque_delay_cycles), 0, 0, 10000, "cycles",
+            "d: the torque computed in cycle i is applied in cycle i + d; 1 is a real robot's "
+            "timing (the torque from cycle i's state lands a cycle later). Before the first one "
+            "arrives the plant gets the warm-up solution's first torque");
+  t.number("torque_noise_std", MPC_FIELD(plant.torque_noise_std), 0, atLeast(0), "N m",
+           "the standard deviation of Gaussian noise added to each applied torque (after the "
+           "delay); the sum is clamped to the motor limits again (not counted in "
+           "`torque_saturation_fraction`)");
+  t.integer("seed", MPC_FIELD(plant.seed), 0, 0, std::numeric_limits<int>::max(), "",
+            "seeds the noise: std::mt19937_64, one stream for the sensing and one for the "
+            "torque, so a run is deterministic per seed and switching one noise on leaves the "
+            "other's draws as they were; the reference run without pushes draws the same noise, "
+            "so the deviation is the pushes'");
+  return t;
 }
 
-// ocp.weights, the paper's terms (problems/costs/paper_terms.h), every
-// weight resolved.
-CostWeights parsePaperWeights(Params& o, const Config& c) {
-  Params w = o.object("weights");
-  CostWeights cw;
-  cw.ee_tracking = w.number("ee_tracking", cw.ee_tracking, 0, kInf);
-  cw.ee_tracking_terminal = w.number("ee_tracking_terminal", cw.ee_tracking_terminal, 0, kInf);
-  cw.ee_reaching = w.number("ee_reaching", cw.ee_reaching, 0, kInf);
-  if (w.has("ee_reaching_terminal"))
-    cw.ee_reaching_terminal = w.number("ee_reaching_terminal", 0, 0, kInf);
-  cw.state_reg = w.number("state_reg", cw.state_reg, 0, kInf);
-  if (w.has("state_reg_terminal"))
-    cw.state_reg_terminal = w.number("state_reg_terminal", 0, 0, kInf);
-  cw.torque_reg = w.number("torque_reg", cw.torque_reg, 0, kInf);
-  cw.ee_orientation = w.number("ee_orientation", cw.ee_orientation, 0, kInf);
-  const int nv = c.arm->nv();
-  if (!w.has("state_w")) fail(w.keyPath("state_w"), noModelDefault(c));
-  cw.state_w = keys::nonNegativeVector(w, "state_w", Vec(), 2 * nv);
-  cw.torque_w = keys::nonNegativeVector(w, "torque_w", Vec::Ones(nv), nv);
-  w.finish();
-  // Normalised: the key's own check leaves it within 1e-6 of unit norm.
-  if (const auto q = keys::unitQuaternion(o, "ee_orientation_ref"))
-    cw.ee_orientation_ref = q->normalized();
-  cw.ee_reaching_terminal = cw.ee_reaching_terminal.value_or(10 * c.ocp.dt_s);
-  cw.state_reg_terminal = cw.state_reg_terminal.value_or(cw.state_reg * c.ocp.dt_s);
-  return cw;
+// ocp.weights, the paper's terms (problems/costs/paper_terms.h).
+FieldTable<Config> paperWeightsTable() {
+  FieldTable<Config> t;
+  const auto weight = [&](const std::string& key, double CostWeights::*member, double fallback,
+                          const std::string& doc) {
+    t.number(key, [member](auto& c) -> auto& { return (*c.paper_weights).*member; }, fallback,
+             atLeast(0), "", doc);
+  };
+  // An unset terminal weight is derived from the weight and dt after the read.
+  const auto terminal = [&](const std::string& key, std::optional<double> CostWeights::*member,
+                            const std::string& derived, const std::string& doc) {
+    t.custom(described(key, derived, ">= 0", "", doc),
+             [=](Params& p, Config& c) {
+               if (p.has(key)) (*c.paper_weights).*member = p.number(key, 0, 0, kInf);
+             },
+             [=](const Config& c, nlohmann::json& j) {
+               j[key] = ((*c.paper_weights).*member).value();
+             });
+  };
+  weight("ee_tracking", &CostWeights::ee_tracking, 30,
+         "weight of the end-effector tracking term in the running nodes from the cycle the task "
+         "starts (`task.start_s`) on");
+  weight("ee_tracking_terminal", &CostWeights::ee_tracking_terminal, 30,
+         "the tracking weight in the terminal node from the task's start on (not scaled by dt: "
+         "the authors set it so)");
+  weight("ee_reaching", &CostWeights::ee_reaching, 1,
+         "the tracking weight in the running nodes before the task starts (every node then "
+         "targets its start point); 0 switches tracking off until the start");
+  terminal("ee_reaching_terminal", &CostWeights::ee_reaching_terminal,
+           "`10 ocp.dt_s` (derived)", "the terminal node's before the start");
+  weight("state_reg", &CostWeights::state_reg, 0.01,
+         "weight of the state regularisation in the running nodes");
+  terminal("state_reg_terminal", &CostWeights::state_reg_terminal,
+           "`state_reg ocp.dt_s` (derived)",
+           "the state regularisation weight in the terminal node (the authors' OCP library "
+           "scales every terminal weight by dt)");
+  weight("torque_reg", &CostWeights::torque_reg, 1e-4,
+         "weight of the torque regularisation around g(q) (running nodes only; the terminal "
+         "node has no torque)");
+  t.custom(described("state_w", "model's; the iiwa's `[20,20,20,10,10,10,10, 2,2,2,2,2,2,2]`",
+                     ">= 0, nx = 2 nv entries", "",
+                     "per-entry weights s of the state residual x - x_ref; required for a model "
+                     "without defaults"),
+           [](Params& p, Config& c) {
+             if (!p.has("state_w")) fail(p.keyPath("state_w"), noModelDefault(c));
+             c.paper_weights->state_w =
+                 keys::nonNegativeVector(p, "state_w", Vec(), 2 * c.arm->nv());
+           },
+           [](const Config& c, nlohmann::json& j) { j["state_w"] = toJson(c.paper_weights->state_w); });
+  t.custom(described("torque_w", "model's; else all `1`", ">= 0, nv entries", "",
+                     "per-entry weights t of the torque residual u - g(q)"),
+           [](Params& p, Config& c) {
+             const int nv = c.arm->nv();
+             c.paper_weights->torque_w = keys::nonNegativeVector(p, "torque_w", Vec::Ones(nv), nv);
+           },
+           [](const Config& c, nlohmann::json& j) {
+             j["torque_w"] = toJson(c.paper_weights->torque_w);
+           });
+  weight("ee_orientation", &CostWeights::ee_orientation, 0,
+         "weight of the end-effector orientation term w/2 |log(R_ref^T R_ee(q))|^2 (the SO(3) "
+         "log, angle in [0, pi]) in every node, running (times dt) and terminal; 0 switches it "
+         "off, and the site's rotation is then not computed");
+  return t;
 }
 
 // ocp.costs, the open list: beside it ocp.weights may give only the model's
@@ -231,25 +305,81 @@ std::vector<Cost> parseCostList(Params& o, const Config& c) {
   return terms;
 }
 
-// After initial_q: the terms regularise towards x_ref.
-void parseOcp(Params& p, Config& c) {
-  Params o = p.object("ocp");
-  OcpSettings& s = c.ocp;
-  s.horizon = o.integer("horizon", s.horizon, 1, 1000);
-  s.dt_s = positive(o, "dt_s", s.dt_s, 1.0);
-  if (o.has("costs")) {
-    s.costs = parseCostList(o, c);
-  } else {
-    c.paper_weights = parsePaperWeights(o, c);
-    const Vec none;
-    s.costs = paperTerms(*c.paper_weights, {*c.dynamics, s.x_ref, s.dt_s, none, none});
-  }
-  o.finish();
+// ocp: the term list is ocp.costs, or the paper's terms of ocp.weights with
+// ocp.ee_orientation_ref, made once every key is read.
+FieldTable<Config> ocpTable() {
+  FieldTable<Config> t;
+  t.integer("horizon", MPC_FIELD(ocp.horizon), 5, 1, 1000, "nodes",
+            "N, the number of running nodes");
+  t.number("dt_s", MPC_FIELD(ocp.dt_s), 0.04, positiveUpTo(1), "s",
+           "the OCP's time step; the look-ahead is N dt");
+  t.custom(described("costs", "(unset: the terms of `ocp.weights`)", "", "",
+                     "the OCP's cost as an open list of terms, each an object `{\"type\": ..., "
+                     "\"name\": ..., \"weight\": ..., \"terminal_weight\": ..., <the type's "
+                     "keys>}`, evaluated and summed in the list's order (see \"Cost terms\" "
+                     "below). With `ocp.costs`, `ocp.weights` may hold only `state_w` and "
+                     "`torque_w` (the model's scales, which the entries default to) and "
+                     "`ocp.ee_orientation_ref` is the `ee_orientation` entry's `reference`; the "
+                     "metrics echo the list"),
+           [](Params& o, Config& c) {
+             if (o.has("costs")) c.ocp.costs = parseCostList(o, c);
+           },
+           [](const Config& c, nlohmann::json& j) {
+             if (c.paper_weights) return;
+             nlohmann::json list = nlohmann::json::array();
+             for (const Cost& term : c.ocp.costs) list.push_back(toJson(term));
+             j["costs"] = list;
+           });
+  static const FieldTable<Config> weights = paperWeightsTable();
+  t.object(described("weights", "the paper's terms", "", "",
+                     "the paper's OCP in short: the list `state_reg`, `ee_tracking` (type "
+                     "`ee_position`), `torque_reg` and, when `ocp.weights.ee_orientation` > 0, "
+                     "`ee_orientation`, with the weights below"),
+           weights,
+           [](Params& o, Config& c) {
+             if (o.has("costs")) return;
+             c.paper_weights.emplace();
+             Params w = o.object("weights");
+             weights.read(w, c);
+             w.finish();
+           },
+           [](const Config& c, nlohmann::json& j) {
+             if (c.paper_weights) j["weights"] = weights.write(c);
+           });
+  t.custom(described("ee_orientation_ref",
+                     "the site's orientation at x_ref's configuration (derived; left out of the "
+                     "metrics)",
+                     "unit norm within 1e-6", "",
+                     "R_ref, the site's orientation (world from site) that the orientation term "
+                     "holds every node to, as a quaternion `[w, x, y, z]`, normalised. A task can "
+                     "set each node's reference itself (the term's "
+                     "`EeOrientation::Data::setReference`)"),
+           [](Params& o, Config& c) {
+             if (!c.paper_weights) return;  // the list's reads it as an error
+             if (const auto q = keys::unitQuaternion(o, "ee_orientation_ref"))
+               c.paper_weights->ee_orientation_ref = q->normalized();
+           },
+           // Only when set: unset it is the site's orientation at x_ref, and a
+           // config may not spell a default as null.
+           [](const Config& c, nlohmann::json& j) {
+             if (!c.paper_weights) return;
+             if (const auto& q = c.paper_weights->ee_orientation_ref)
+               j["ee_orientation_ref"] = {q->w(), q->x(), q->y(), q->z()};
+           });
+  return t;
 }
 
-// The torque bounds, the OCP's control bounds: the model's ctrlrange or per
-// joint a symmetric limit l (> 0, the bound [-l, l]) or a pair [lower, upper]
-// in limits_nm, checked also when off.
+// The paper's terms, every weight resolved, once ocp's keys are read.
+void makePaperTerms(Params&, Config& c) {
+  if (!c.paper_weights) return;
+  OcpSettings& s = c.ocp;
+  CostWeights& cw = *c.paper_weights;
+  cw.ee_reaching_terminal = cw.ee_reaching_terminal.value_or(10 * s.dt_s);
+  cw.state_reg_terminal = cw.state_reg_terminal.value_or(cw.state_reg * s.dt_s);
+  const Vec none;
+  s.costs = paperTerms(cw, {*c.dynamics, s.x_ref, s.dt_s, none, none});
+}
+
 ControlBounds parseTorqueBounds(Params& t, const Config& c) {
   const nlohmann::json& limits = t.raw("limits_nm");
   t.finish();
@@ -322,7 +452,23 @@ void parseConstraints(Params& p, Config& c) {
   k.finish();
 }
 
-void parseInitialQ(Params& p, Config& c) {
+// The constraints' echo: the object spelling, every type with `enabled`.
+nlohmann::json constraintsJson(const Config& c) {
+  nlohmann::json j = toJson(c.ocp.constraints);
+  const ControlBounds& b = c.ocp.control_bounds;
+  if (!b.enabled()) {
+    j[kTorqueType] = {{"enabled", false}};
+    return j;
+  }
+  nlohmann::json limits = nlohmann::json::array();
+  for (int i = 0; i < b.lower.size(); ++i) limits.push_back({b.lower[i], b.upper[i]});
+  j[kTorqueType] = {{"enabled", true}, {"limits_nm", limits}};
+  return j;
+}
+
+// Inside the joint ranges; the regularisation's reference x_ref = (q0, 0),
+// as the paper's.
+void readInitialQ(Params& p, Config& c) {
   const int nv = c.arm->nv();
   if (!p.has("initial_q")) fail("initial_q", noModelDefault(c));
   c.initial_q = vector(p, "initial_q", Vec(), nv);
@@ -335,38 +481,20 @@ void parseInitialQ(Params& p, Config& c) {
            "outside the joint's range [" + show(range[0]) + ", " + show(range[1]) + "] (got " +
                show(q) + ")");
   }
-  // Regularise towards the configuration the arm starts in, as the paper does.
   c.ocp.x_ref = Vec::Zero(2 * nv);
   c.ocp.x_ref.head(nv) = c.initial_q;
 }
 
-void parseTask(Params& p, const std::string& base_dir, Config& c) {
-  Params t = p.object("task");
-  TaskConfig& task = c.task;
-  task.type = t.string("type", task.type);
-  try {
-    task.motion = makeTask(task.type, t, base_dir);
-  } catch (const std::invalid_argument& e) {
-    // The type's own keys name themselves; an unknown type is the key's.
-    const std::string what = e.what();
-    if (what.rfind("unknown task type", 0) == 0) fail(t.keyPath("type"), what);
-    throw;
-  }
-  task.start_s = t.number("start_s", task.start_s, 0, kInf);
-  task.score_from_s =
-      t.number("score_from_s", task.start_s < c.duration_s ? task.start_s : 0.0, 0, kInf);
-  task.score_to_s = t.number("score_to_s", c.duration_s, 0, kInf);
-  task.schedule = oneOf(t, "schedule", toString(task.schedule), kSchedules, "schedule") ==
-                          std::string("authors")
-                      ? Schedule::Authors
-                      : Schedule::PerNode;
+// The scored window must be inside the run and hold a control cycle, scored
+// as the metrics score them.
+void checkTaskWindow(Params& t, Config& c) {
+  const TaskConfig& task = c.task;
   if (!(task.score_from_s < c.duration_s))
     fail(t.keyPath("score_from_s"),
          "must be < duration_s = " + show(c.duration_s) + " (got " + show(task.score_from_s) + ")");
   if (!(task.score_to_s > task.score_from_s))
     fail(t.keyPath("score_to_s"), "must be > task.score_from_s = " + show(task.score_from_s) +
                                       " (got " + show(task.score_to_s) + ")");
-  // One control cycle per plant step, scored as the metrics score them.
   const double cycle_s = c.arm->mj()->opt.timestep;
   const long cycles = cycleCount(c.duration_s, cycle_s);
   if (cycles < 1)
@@ -377,79 +505,261 @@ void parseTask(Params& p, const std::string& base_dir, Config& c) {
       std::min(cycleAt(task.score_from_s, cycle_s), n))
     fail(t.keyPath("score_to_s"), "the scored window from " + show(task.score_from_s) +
                                       " s holds no control cycle of " + show(cycle_s) + " s");
-  t.finish();
 }
 
-void parseDisturbance(Params& p, Config& c) {
-  Params d = p.object("disturbance");
-  DisturbanceConfig& dist = c.disturbance;
-  // Without a default of the model's, the pushes act where the tracked site is.
-  const mjModel* ocp_model = c.arm->mj();
-  const char* site_body =
-      mj_id2name(ocp_model, mjOBJ_BODY, ocp_model->site_bodyid[c.arm->eeSite()]);
-  dist.body = d.string("body", site_body ? site_body : "");
-  // The plant is what is pushed.
-  const int body = mj_name2id(c.plant_arm->mj(), mjOBJ_BODY, dist.body.c_str());
-  if (body < 0)
-    fail(d.keyPath("body"), "no body named '" + dist.body + "' in " + c.plant.model);
-  if (body == 0)
-    fail(d.keyPath("body"), "'" + dist.body + "' is the world body: it cannot be pushed");
-  const nlohmann::json& pushes = d.raw("pushes");
-  if (pushes.is_null()) {
-    dist.pushes = c.scenario == "disturbance" ? defaultPushes() : std::vector<Push>{};
-  } else {
-    if (!pushes.is_array())
-      fail(d.keyPath("pushes"), "must be an array of pushes (got " + pushes.dump() + ")");
-    dist.pushes.clear();
-    for (size_t i = 0; i < pushes.size(); ++i) {
-      Params e(pushes[i], d.keyPath("pushes") + "[" + std::to_string(i) + "]");
-      Push push;
-      push.start_s = e.number("start_s", push.start_s, 0, kInf);
-      push.duration_s = positive(e, "duration_s", push.duration_s, kInf);
-      push.force_n = vector(e, "force_n", push.force_n, 3);
-      e.finish();
-      dist.pushes.push_back(push);
-    }
-  }
-  // The defaults too: they must fit a shortened run.
-  for (size_t i = 0; i < dist.pushes.size(); ++i) {
-    const Push& push = dist.pushes[i];
+FieldTable<Config> taskTable(const std::string& base_dir) {
+  FieldTable<Config> t;
+  t.custom(described("type", "model's; else `\"circle\"`", "a registered task type", "",
+                     "the task (`mpcbench list`), each with keys of its own (\"Tasks\" below), "
+                     "whose defaults are the model's for that type. A key of another type is an "
+                     "unknown key"),
+           [=](Params& p, Config& c) {
+             c.task.type = p.string("type", c.task.type);
+             try {
+               c.task.motion = makeTask(c.task.type, p, base_dir);
+             } catch (const std::invalid_argument& e) {
+               // The type's own keys name themselves; an unknown type is the key's.
+               const std::string what = e.what();
+               if (what.rfind("unknown task type", 0) == 0) fail(p.keyPath("type"), what);
+               throw;
+             }
+           },
+           [](const Config& c, nlohmann::json& j) {
+             j["type"] = c.task.type;
+             j.update(c.task.motion->keys());
+           });
+  t.number("start_s", MPC_FIELD(task.start_s), 2.0, atLeast(0), "s",
+           "when the task starts; before it the nodes target its start point (its position at "
+           "0) with the reaching weights, after it the task with the tracking weights, as "
+           "`task.schedule` says");
+  t.number("score_from_s", MPC_FIELD(task.score_from_s),
+           {"`task.start_s`, or 0 when the run ends before it (derived)",
+            [](const Config& c) { return c.task.start_s < c.duration_s ? c.task.start_s : 0.0; }},
+           atLeast(0), "s", "start of the scored window; must be < `duration_s`");
+  t.number("score_to_s", MPC_FIELD(task.score_to_s),
+           {"`duration_s`", [](const Config& c) { return c.duration_s; }}, atLeast(0), "s",
+           "end of the scored window; must be > `task.score_from_s`. A window past the end of "
+           "the run is cut at `duration_s` (the metrics record the window used in "
+           "`scored_window_s`)");
+  t.choice("schedule", MPC_FIELD(task.schedule), Schedule::Authors,
+           {{kSchedules[0], Schedule::Authors}, {kSchedules[1], Schedule::PerNode}},
+           "`\"authors\"`: the phase is the cycle's (at cycle time t < `start_s` every node "
+           "reaches for the start point; from the cycle at `start_s` on running node k targets "
+           "the task at t + k dt), and the terminal node takes running node N-1's target. "
+           "`\"per_node\"`: node k takes the phase and target of its own time t + k dt, the "
+           "terminal node t + N dt (this suite before it followed the authors)");
+  return t;
+}
+
+FieldTable<Push> pushTable() {
+  FieldTable<Push> t;
+  t.number("start_s", &Push::start_s, 0, atLeast(0), "s", "when the push starts");
+  t.number("duration_s", &Push::duration_s, 1.0, positiveUpTo(kInf), "s",
+           "how long it lasts; it acts on the cycles with start_s <= t < start_s + duration_s. "
+           "Overlapping pushes add up");
+  t.custom({"force_n", nlohmann::json::array({0, 0, 0}), "", "N",
+            "the force, world frame, applied at the body's centre of mass (MuJoCo's "
+            "`xfrc_applied`), no torque",
+            ""},
+           [](Params& p, Push& push) { push.force_n = vector(p, "force_n", push.force_n, 3); },
+           [](const Push& push, nlohmann::json& j) { j["force_n"] = toJson(push.force_n); });
+  return t;
+}
+
+// The pushes (the defaults too) must fit the run; the circle has none.
+void checkPushes(Params& d, Config& c) {
+  const std::vector<Push>& pushes = c.disturbance.pushes;
+  for (size_t i = 0; i < pushes.size(); ++i) {
+    const Push& push = pushes[i];
     if (push.start_s + push.duration_s > c.duration_s)
       fail(d.keyPath("pushes") + "[" + std::to_string(i) + "]",
            "push from " + show(push.start_s) + " s to " + show(push.start_s + push.duration_s) +
                " s is outside the run (duration_s = " + show(c.duration_s) + ")");
   }
-  if (c.scenario == "circle" && !dist.pushes.empty())
+  if (c.scenario == "circle" && !pushes.empty())
     fail(d.keyPath("pushes"), "scenario 'circle' has no pushes (use scenario 'disturbance')");
-  d.finish();
 }
 
-void parseSolver(Params& p, Config& c) {
-  Params s = p.object("solver");
-  SolverConfig& sc = c.solver;
-  sc.name = keys::oneOf(s, "name", sc.name, solverTypes()).name;
-  const nlohmann::json& params = s.raw("params");
-  if (!params.is_null() && !params.is_object())
-    fail(s.keyPath("params"), "must be an object (got " + params.dump() + ")");
-  // The solver checks its own keys, and its parameters() fill in the defaults.
-  sc.params =
-      makeSolver(sc.name, params.is_null() ? nlohmann::json::object() : params)->parameters();
+FieldTable<Config> disturbanceTable() {
+  FieldTable<Config> t;
+  t.custom(described("body",
+                     "model's (the iiwa's and the Panda's `\"link7\"`, the UR5e's "
+                     "`\"wrist_3_link\"`); else the body of `ee_site`",
+                     "a body of `plant.model`", "",
+                     "the body the pushes act on (not the world body)"),
+           [](Params& d, Config& c) {
+             // Without a default of the model's, the pushes act where the tracked site is.
+             const mjModel* ocp_model = c.arm->mj();
+             const char* site_body =
+                 mj_id2name(ocp_model, mjOBJ_BODY, ocp_model->site_bodyid[c.arm->eeSite()]);
+             std::string& name = c.disturbance.body;
+             name = d.string("body", site_body ? site_body : "");
+             // The plant is what is pushed.
+             const int body = mj_name2id(c.plant_arm->mj(), mjOBJ_BODY, name.c_str());
+             if (body < 0)
+               fail(d.keyPath("body"), "no body named '" + name + "' in " + c.plant.model);
+             if (body == 0)
+               fail(d.keyPath("body"), "'" + name + "' is the world body: it cannot be pushed");
+           },
+           [](const Config& c, nlohmann::json& j) { j["body"] = c.disturbance.body; });
+  static const FieldTable<Push> push = pushTable();
+  t.list(described("pushes",
+                   "`[]` for `circle`; for `disturbance` the four pushes of `disturbance.json`",
+                   "", "",
+                   "an array of pushes `{start_s, duration_s, force_n}`; each must lie inside "
+                   "the run"),
+         push,
+         [](Params& d, Config& c) {
+           const nlohmann::json& pushes = d.raw("pushes");
+           std::vector<Push>& out = c.disturbance.pushes;
+           if (pushes.is_null()) {
+             out = c.scenario == "disturbance" ? defaultPushes() : std::vector<Push>{};
+             return;
+           }
+           if (!pushes.is_array())
+             fail(d.keyPath("pushes"), "must be an array of pushes (got " + pushes.dump() + ")");
+           out.clear();
+           for (size_t i = 0; i < pushes.size(); ++i)
+             out.push_back(push.read(pushes[i], d.keyPath("pushes") + "[" + std::to_string(i) + "]"));
+         },
+         [](const Config& c, nlohmann::json& j) {
+           j["pushes"] = nlohmann::json::array();
+           for (const Push& p : c.disturbance.pushes) j["pushes"].push_back(push.write(p));
+         });
+  return t;
+}
 
-  Params b = s.object("budget");
-  BudgetConfig& budget = sc.budget;
-  const std::string mode = oneOf(b, "mode", toString(budget.mode), kBudgetModes, "budget mode");
-  budget.mode = mode == "iterations"   ? BudgetMode::Iterations
-                : mode == "wall_clock" ? BudgetMode::WallClock
-                                       : BudgetMode::EqualCompute;
-  budget.iterations = b.integer("iterations", budget.iterations, 1, 1000000);
-  budget.wall_us = positive(b, "wall_us", budget.wall_us, 1e7);
-  budget.tolerance = b.number("tolerance", budget.tolerance, 0, kInf);
-  b.finish();
+FieldTable<Config> budgetTable() {
+  FieldTable<Config> t;
+  t.choice("mode", MPC_FIELD(solver.budget.mode), BudgetMode::Iterations,
+           {{kBudgetModes[0], BudgetMode::Iterations},
+            {kBudgetModes[1], BudgetMode::WallClock},
+            {kBudgetModes[2], BudgetMode::EqualCompute}},
+           "how a cycle's solve is budgeted (\"The control cycle\" below)");
+  t.integer("iterations", MPC_FIELD(solver.budget.iterations), 8, 1, 1000000, "iterations",
+            "per cycle: the count (`iterations`), the cap (`wall_clock`). Unused by "
+            "`equal_compute`");
+  t.number("wall_us", MPC_FIELD(solver.budget.wall_us), 1000, positiveUpTo(1e7), "us",
+           "the per-cycle deadline (`wall_clock`, `equal_compute`), and in `equal_compute` the "
+           "time the count is fitted to. Unused by `iterations`");
+  t.number("tolerance", MPC_FIELD(solver.budget.tolerance), 0, atLeast(0), "",
+           "stop a cycle's solve early when the gradient norm |dJ/dU| (Ipopt: its KKT error) "
+           "<= tolerance; 0 never stops early");
+  return t;
+}
 
-  sc.feedback = s.boolean("feedback", sc.feedback);
-  sc.warmup_iterations = s.integer("warmup_iterations", sc.warmup_iterations, 0, 10000000);
-  sc.warmup_tolerance = s.number("warmup_tolerance", sc.warmup_tolerance, 0, kInf);
-  s.finish();
+FieldTable<Config> solverTable() {
+  FieldTable<Config> t;
+  t.custom({"name", "agd", "a registered solver (`mpcbench list`)", "", "the solver", ""},
+           [](Params& s, Config& c) { c.solver.name = keys::oneOf(s, "name", "agd", solverTypes()).name; },
+           [](const Config& c, nlohmann::json& j) { j["name"] = c.solver.name; });
+  t.custom({"params", nlohmann::json::object(), "the solver's (below)", "",
+            "passed to the solver, whose defaults fill the rest (AGD's are the paper's); the "
+            "metrics record the solver's full parameter set",
+            ""},
+           [](Params& s, Config& c) {
+             const nlohmann::json& params = s.raw("params");
+             if (!params.is_null() && !params.is_object())
+               fail(s.keyPath("params"), "must be an object (got " + params.dump() + ")");
+             // The solver checks its own keys, and its parameters() fill in the defaults.
+             c.solver.params =
+                 makeSolver(c.solver.name, params.is_null() ? nlohmann::json::object() : params)
+                     ->parameters();
+           },
+           [](const Config& c, nlohmann::json& j) { j["params"] = c.solver.params; });
+  t.section("budget", budgetTable());
+  t.boolean("feedback", MPC_FIELD(solver.feedback), false,
+            "apply u0 + K0 (x - x0) with the solver's feedback gains (DDP has them; ignored for "
+            "solvers without gains). See \"The control cycle\" for when the term is non-zero");
+  t.integer("warmup_iterations", MPC_FIELD(solver.warmup_iterations), 10000, 0, 10000000,
+            "iterations", "the warm-up solve before the loop; 0 skips it");
+  t.number("warmup_tolerance", MPC_FIELD(solver.warmup_tolerance), 1e-8, atLeast(0), "",
+           "the warm-up stops when the gradient norm <= this");
+  return t;
+}
+
+// Every key of a config, in the order they are read: a row may read those
+// above it (the plant after the model, the terms after initial_q).
+FieldTable<Config> configTable(const std::string& base_dir) {
+  FieldTable<Config> t;
+  t.text("label", MPC_FIELD(label), std::string(),
+         "names a variant of a study (e.g. `suite-v1`); REPORT.md's main tables take the runs "
+         "without one, its variant tables group the others by it");
+  t.custom({"scenario", "circle", describeChoice(scenarios().names()), "",
+            "selects the default of `disturbance.pushes` (none for `circle`, which must have no "
+            "pushes, and for the constrained ones); REPORT.md has a section per scenario. "
+            "`circle-wall.json` and `circle-joint-limit.json` are the circle with the "
+            "constraints below",
+            ""},
+           [](Params& p, Config& c) {
+             c.scenario = keys::oneOf(p, "scenario", "circle", scenarios()).name;
+           },
+           [](const Config& c, nlohmann::json& j) { j["scenario"] = c.scenario; });
+  t.number("duration_s", MPC_FIELD(duration_s), 17.0, positiveUpTo(3600), "s",
+           "simulated time; the run has `duration_s / timestep` control cycles");
+  t.custom(described("model",
+                     "the repository's `problems/models/iiwa14_authors.xml` (the authors' URDF "
+                     "parameters)",
+                     "", "path",
+                     "the MuJoCo model of the OCP's dynamics and, unless `plant.model` names "
+                     "another, of the plant; a relative path resolves against the config file's "
+                     "directory. Resolved to an absolute path in the metrics. "
+                     "`problems/models/iiwa14.xml` is the alternative parameter set (MuJoCo "
+                     "Menagerie's inertials, the same kinematics); `panda.xml` and `ur5e.xml` "
+                     "are the other arms (`mpcbench list`). The model's defaults file, NAME.json "
+                     "beside NAME.xml, gives the defaults marked \"model's\" (\"Model "
+                     "defaults\")"),
+           [=](Params& p, Config& c) { c.model = resolvePath(p.string("model", kDefaultModel), base_dir); },
+           [](const Config& c, nlohmann::json& j) { j["model"] = c.model; });
+  t.custom({"ee_site", "ee", "a site of `model`", "",
+            "the model's site the OCP tracks and the metrics score: `\"ee\"` is the authors' "
+            "contact point, link7 + (0, 0, 0.04); `iiwa14.xml` also has `\"tool_tip\"` at (0, 0, "
+            "0.09), the point this suite tracked before it followed the authors",
+            ""},
+           [](Params& p, Config& c) {
+             c.ee_site = p.string("ee_site", "ee");
+             try {
+               c.arm = ArmModel::load(c.model, c.ee_site);
+             } catch (const std::exception& e) {
+               fail(p.keyPath("model"), e.what());
+             }
+           },
+           [](const Config& c, nlohmann::json& j) { j["ee_site"] = c.ee_site; });
+  t.section("plant", plantTable(base_dir), [](Params&, Config& c) { editModels(c); });
+  t.custom({"provider", "analytic", describeChoice(dynamicsProviders().names()), "",
+            "the OCP's dynamics provider: `\"analytic\"` (exact derivatives) or `\"mujoco-fd\"` "
+            "(MuJoCo with finite differences). The plant is always MuJoCo",
+            ""},
+           [](Params& p, Config& c) {
+             const DynamicsProviderType& provider =
+                 keys::oneOf(p, "provider", "analytic", dynamicsProviders());
+             c.provider = provider.name;
+             try {
+               c.dynamics = provider.make(c.arm);
+             } catch (const std::exception& e) {
+               fail(p.keyPath("provider"), e.what());
+             }
+           },
+           [](const Config& c, nlohmann::json& j) { j["provider"] = c.provider; });
+  t.custom(described("initial_q",
+                     "model's; the iiwa's is the paper's q0 `[0, 1.0472, 0, -1.1345, 0.2, "
+                     "0.7854, 0]`",
+                     "inside the joint ranges", "rad",
+                     "the plant's initial configuration (velocity 0); required for a model "
+                     "without defaults. Also the regularisation reference: x_ref = (initial_q, 0)"),
+           readInitialQ,
+           [](const Config& c, nlohmann::json& j) { j["initial_q"] = toJson(c.initial_q); });
+  t.section("ocp", ocpTable(), makePaperTerms);
+  t.custom(described("constraints", "`[]` (none)", "", "",
+                     "the OCP's constraints, a list of entries `{\"type\": ..., <the type's "
+                     "keys>}`, each type at most once and in any order (rows follow the "
+                     "registry's order): \"Constraint entries\" below"),
+           parseConstraints,
+           [](const Config& c, nlohmann::json& j) { j["constraints"] = constraintsJson(c); });
+  t.section("task", taskTable(base_dir), checkTaskWindow);
+  t.section("disturbance", disturbanceTable(), checkPushes);
+  t.section("solver", solverTable());
+  return t;
 }
 
 }  // namespace
@@ -467,22 +777,26 @@ Config parseConfig(const nlohmann::json& config_doc, const std::string& base_dir
             : config_doc;
     Params p(doc, "");
     Config c;
-    c.label = p.string("label", c.label);
-    c.scenario = keys::oneOf(p, "scenario", c.scenario, scenarios()).name;
-    c.duration_s = positive(p, "duration_s", c.duration_s, 3600);
-    parseModel(p, base_dir, c);
-    parseInitialQ(p, c);
-    parseOcp(p, c);
-    parseConstraints(p, c);
-    parseTask(p, base_dir, c);
-    parseDisturbance(p, c);
-    parseSolver(p, c);
+    configTable(base_dir).read(p, c);
     p.finish();
     return c;
   } catch (const std::invalid_argument& e) {
     // Params and the solvers throw std::invalid_argument with the key path first.
     throw InputError(e.what());
   }
+}
+
+nlohmann::json toJson(const Config& c) { return configTable("").write(c); }
+
+std::vector<FieldDoc> configKeyDocs() { return configTable("").docs(); }
+
+std::string configKeyTable() {
+  std::string table =
+      "| key | default | range | unit | meaning |\n"
+      "|---|---|---|---|---|\n";
+  for (const FieldDoc& f : configKeyDocs())
+    table += markdownRow({"`" + f.key + "`", defaultCell(f), f.range, f.unit, f.doc + "."});
+  return table;
 }
 
 namespace {

@@ -73,6 +73,9 @@ int main(int argc, char** argv) {
   bool list_params = false;
   list->add_flag("--params-markdown", list_params,
                  "configs/README.md's table of solver parameters, from the solvers' tables");
+  bool list_config = false;
+  list->add_flag("--config-markdown", list_config,
+                 "configs/README.md's table of config keys, from the config's tables");
   CLI::App* render = app.add_subcommand(
       "render", "replay a run in MuJoCo offscreen (EGL) to an H.264 MP4 through ffmpeg");
   std::string metrics;
@@ -119,6 +122,8 @@ int main(int argc, char** argv) {
       std::cout << out << "\n";
     } else if (list_params) {
       std::cout << mpc::solverParameterTable();
+    } else if (list_config) {
+      std::cout << mpc::configKeyTable();
     } else {
       std::cout << (list_json ? mpc::listJson().dump(2) + "\n" : mpc::listText());
     }

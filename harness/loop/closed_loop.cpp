@@ -404,7 +404,6 @@ RunResult runClosedLoop(const Config& c, const RunOptions& options) {
                       {"run_label", label},
                       {"cycles", sim.records.size()},
                       {"plant_timestep_s", plant_dt},
-                      {"config", toJson(c)},
                       {"budget", sim.budget},
                       {"warmup", sim.warmup},
                       {"solve_status_counts", sim.status_counts},

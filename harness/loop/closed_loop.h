@@ -22,7 +22,7 @@ struct RunOptions {
 };
 
 struct RunResult {
-  nlohmann::json metrics;           // what the metrics file holds
+  nlohmann::json metrics;           // what the metrics file holds, but for the config's echo
   std::vector<CycleRecord> cycles;  // what the time-series CSV holds
   // The torque applied to the plant in each cycle (the clamped command after
   // the plant's delay and noise), nv per cycle: the CSV's torque columns.

@@ -42,7 +42,6 @@ nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& s
   const SampledProblem posed{problem.t0_s, problem.ocp.initialState(), problem.guess};
 
   nlohmann::json out = {{"t0_s", posed.t_s},
-                        {"config", toJson(c)},
                         {"build", buildInfo()},
                         {"solvers", nlohmann::json::object()}};
   const BudgetConfig& b = c.solver.budget;

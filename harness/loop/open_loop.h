@@ -25,9 +25,9 @@ struct OpenLoopProblem {
 // microbenchmarks time the same one).
 OpenLoopProblem openLoopProblem(const Config& config);
 
-// {"t0_s", "config", "build", "solvers": {solver name: {iterations: [{cost,
+// {"t0_s", "build", "solvers": {solver name: {iterations: [{cost,
 // grad_norm, elapsed_us}], initial_cost, final_cost, status, roles, ...}}}
-// (mpcbench solve stamps it kind "solve"). The config's
+// (mpcbench solve adds the config's echo and stamps it kind "solve"). The config's
 // solver.params go to solver.name; the other solvers get their defaults.
 // Throws InputError naming --solvers on an unknown or repeated name.
 nlohmann::json compareSolvers(const Config& config, const std::vector<std::string>& solvers);

@@ -137,8 +137,6 @@ long cycleCount(double duration_s, double timestep_s);
 // despite rounding in 0.001).
 size_t cycleAt(double t_s, double timestep_s);
 
-// The resolved config, every default filled in; parseConfig accepts it back.
-nlohmann::json toJson(const Config& config);
 // What a run runs, its identity in the metrics ("run"): the model file's stem,
 // the task type, the solver, the budget ("8 it", "1000 us", "1000 us equal
 // compute"), the pushes, whether any constraint family is on, and the label.

@@ -148,7 +148,6 @@ nlohmann::json runSoak(const Config& c, const SoakOptions& soak) {
                            {"warmup", loop.warmup},
                            {"solve_status_counts", loop.status_counts},
                            {"wall_time_s", wall.us() * 1e-6},
-                           {"config", toJson(c)},
                            {"build", buildInfo()}};
   if (loop.diverged) {
     result["diverged_at_cycle"] = loop.diverged_at;
