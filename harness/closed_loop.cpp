@@ -161,8 +161,13 @@ class Loop {
         u_(nv_),
         lower_(c.arm->torqueLower()),
         upper_(c.arm->torqueUpper()),
-        plant_state_(c.dynamics->createData()),
+        plant_state_(controller_.ocp().createData()),
         progress_(request.progress, request.label, c.duration_s) {
+    // The plant's ids of the frames' sites (config.cpp checks it has them).
+    const mjModel* ocp_model = c.arm->mj();
+    for (int f = 0; f < plant_state_->frameCount(); ++f)
+      plant_sites_.push_back(mj_name2id(
+          m_, mjOBJ_SITE, mj_id2name(ocp_model, mjOBJ_SITE, plant_state_->frame(f).site)));
     mju_copy(plant_->qpos, c.initial_q.data(), nv_);
     mj_forward(m_, plant_.get());
     x_.head(nv_) = c.initial_q;
@@ -311,10 +316,12 @@ class Loop {
     if (!request_.keep_records) return;
     sim_.torques_nm.insert(sim_.torques_nm.end(), applied.data(), applied.data() + nv_);
     sim_.positions_rad.insert(sim_.positions_rad.end(), x_.data(), x_.data() + nv_);
-    // The constraints at the plant's state: its q, v and site position.
+    // The constraints at the plant's state: its q, v and site positions.
     const ConstraintSet& constraints = controller_.ocp().constraints();
     if (constraints.empty()) return;
-    plant_state_->ee_pos = r.ee_m;
+    for (int f = 0; f < plant_state_->frameCount(); ++f)
+      plant_state_->frame(f).pos =
+          Eigen::Map<const Eigen::Vector3d>(plant_->site_xpos + 3 * plant_sites_[f]);
     constraints.calc(*plant_state_, x_, g_);
     for (const ConstraintSet::Family& f : constraints.families())
       sim_.violations.push_back(violation(g_, f.row, f.residual->size()));
@@ -338,6 +345,7 @@ class Loop {
   Vec x_, u_;  // the plant's state, the clamped command
   const Vec &lower_, &upper_;  // the motors' limits
   const std::unique_ptr<DynamicsData> plant_state_;  // for the constraints at the plant's state
+  std::vector<int> plant_sites_;                     // per frame of plant_state_
   Vec g_;
   Progress progress_;
   Simulation sim_;

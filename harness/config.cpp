@@ -328,6 +328,18 @@ void parseConstraints(Params& p, Config& c) {
   k.finish();
 }
 
+// The closed loop evaluates the constraints at the plant's sites of the same names.
+void checkPlantSites(const Config& c) {
+  const mjModel *ocp = c.arm->mj(), *plant = c.plant_arm->mj();
+  for (const ConstraintFamily& f : c.ocp.constraints)
+    for (const SiteRequest& s : f.residual->sites()) {
+      const std::string name = mj_id2name(ocp, mjOBJ_SITE, s.site);
+      if (mj_name2id(plant, mjOBJ_SITE, name.c_str()) < 0)
+        fail("plant.model", c.plant.model + " has no site named '" + name +
+                                "', which constraints." + f.name + " reads");
+    }
+}
+
 void parseInitialQ(Params& p, Config& c) {
   const int nv = c.arm->nv();
   if (!p.has("initial_q")) fail("initial_q", noModelDefault(c));
@@ -530,6 +542,7 @@ Config parseConfig(const nlohmann::json& config_doc, const std::string& base_dir
     parseInitialQ(p, c);
     parseOcp(p, c);
     parseConstraints(p, c);
+    checkPlantSites(c);
     parseTask(p, base_dir, c);
     parseDisturbance(p, c);
     parseSolver(p, c);

@@ -176,15 +176,16 @@ struct AnalyticData : DynamicsData {
   // The (x, u, dt) that calc()'s results here belong to, when holds_values:
   // calcDiff() leaves a and F with qdd's part added, and kinematics() a
   // different q, so both clear it.
-  // held_rotation: whether ee_rot was computed with them (the flag may have
-  // been set since).
-  bool holds_values = false, held_rotation = false;
+  // held_frames: the frames' version they were computed for (a frame may
+  // have been added, or its rotation turned on, since).
+  bool holds_values = false;
+  unsigned held_frames = 0;
   Vec held_x, held_u;
   double held_dt = 0;
 
   bool holds(const VecRef& x, const VecRef& u, double dt) const {
-    return holds_values && (held_rotation || !with_site_rotation) && held_dt == dt &&
-           held_x == x && held_u == u;
+    return holds_values && held_frames == framesVersion() && held_dt == dt && held_x == x &&
+           held_u == u;
   }
 };
 
@@ -242,9 +243,9 @@ AnalyticDynamics::AnalyticDynamics(std::shared_ptr<const ArmModel> model)
     body.inertia = principal * Eigen::Map<const Vector3d>(m->body_inertia + 3 * b).asDiagonal() *
                    principal.transpose();
   }
-  site_body_ = m->site_bodyid[model_->eeSite()];
-  site_pos_ = Eigen::Map<const Vector3d>(m->site_pos + 3 * model_->eeSite());
-  site_rot_ = quatToMatrix(m->site_quat + 4 * model_->eeSite());
+  for (int s = 0; s < m->nsite; ++s)
+    sites_.push_back({m->site_bodyid[s], Eigen::Map<const Vector3d>(m->site_pos + 3 * s),
+                      quatToMatrix(m->site_quat + 4 * s)});
   gravity_ = m->opt.disableflags & mjDSBL_GRAVITY
                  ? Vector3d::Zero()
                  : Vector3d(Eigen::Map<const Vector3d>(m->opt.gravity));
@@ -281,25 +282,40 @@ void AnalyticDynamics::forwardKinematics(AnalyticData& d, const VecRef& q) const
   }
 }
 
-void AnalyticDynamics::site(AnalyticData& d, bool with_jacobian) const {
-  d.ee_pos = d.pos[site_body_] + d.rot[site_body_] * site_pos_;
-  if (!with_jacobian) return;
-  // Velocity of the point at ee_pos under S: v_O + w x ee_pos.
-  for (int k = bodies_[site_body_].dof; k >= 0; k = dofs_[k].parent) {
-    const Vec6& S = d.dof[k].S;
-    d.ee_jac.col(k) = S.tail<3>() + cross(S.head<3>(), d.ee_pos);
+void AnalyticDynamics::frames(AnalyticData& d, bool with_jacobian) const {
+  for (int i = 0; i < d.frameCount(); ++i) {
+    Frame& f = d.frame(i);
+    site(d, f, with_jacobian);
+    siteRotation(d, f, with_jacobian);
   }
 }
 
-// Apart from site(): inside it, this code changed how GCC compiled site()'s
-// cross products (FMA contraction), and ee_jac in its last bit.
-void AnalyticDynamics::siteRotation(AnalyticData& d, bool with_jacobian) const {
-  if (!d.with_site_rotation) return;
-  d.ee_rot = d.rot[site_body_] * site_rot_;
+void AnalyticDynamics::site(AnalyticData& d, Frame& f, bool with_jacobian) const {
+  const Site& s = sites_[f.site];
+  f.pos = d.pos[s.body] + d.rot[s.body] * s.pos;
+  if (!with_jacobian) return;
+  // Velocity of the point at pos under S: v_O + w x pos. The cross product's
+  // roundings are spelled out: which product of each component GCC fuses
+  // into an FMA depends on how it vectorises the loop, so jac would move in
+  // its last bit with the code around it.
+  const Vector3d& p = f.pos;
+  for (int k = bodies_[s.body].dof; k >= 0; k = dofs_[k].parent) {
+    const Vec6& S = d.dof[k].S;
+    const double wx = S[0], wy = S[1], wz = S[2];
+    f.jac.col(k) = S.tail<3>() + Vector3d(std::fma(wy, p.z(), -(wz * p.y())),
+                                          std::fma(wz, p.x(), -(wx * p.z())),
+                                          std::fma(wx, p.y(), -(wy * p.x())));
+  }
+}
+
+void AnalyticDynamics::siteRotation(AnalyticData& d, Frame& f, bool with_jacobian) const {
+  if (!f.rotation) return;
+  const Site& s = sites_[f.site];
+  f.rot = d.rot[s.body] * s.rot;
   if (!with_jacobian) return;
   // The angular velocity is S's angular half (zero for a slide).
-  for (int k = bodies_[site_body_].dof; k >= 0; k = dofs_[k].parent)
-    d.ee_ang_jac.col(k) = d.dof[k].S.head<3>();
+  for (int k = bodies_[s.body].dof; k >= 0; k = dofs_[k].parent)
+    f.ang_jac.col(k) = d.dof[k].S.head<3>();
 }
 
 void AnalyticDynamics::dynamics(AnalyticData& d, const VecRef& v, const VecRef& u,
@@ -579,15 +595,14 @@ void AnalyticDynamics::integrate(AnalyticData& d, const VecRef& x, double dt) co
 void AnalyticDynamics::values(AnalyticData& d, const VecRef& x, const VecRef& u, double dt) const {
   const int n = nv();
   forwardKinematics(d, x.head(n));
-  site(d, false);
-  siteRotation(d, false);
+  frames(d, false);
   dynamics(d, x.tail(n), u, false);
   integrate(d, x, dt);
   d.held_x = x;
   d.held_u = u;
   d.held_dt = dt;
   d.holds_values = true;
-  d.held_rotation = d.with_site_rotation;
+  d.held_frames = d.framesVersion();
 }
 
 void AnalyticDynamics::calc(DynamicsData& data, const VecRef& x, const VecRef& u, double dt) const {
@@ -605,8 +620,7 @@ void AnalyticDynamics::vjp(DynamicsData& data, const VecRef& x, const VecRef& u,
                            Vec& out_u) const {
   auto& d = static_cast<AnalyticData&>(data);
   if (!d.holds(x, u, dt)) values(d, x, u, dt);
-  site(d, true);
-  siteRotation(d, true);
+  frames(d, true);
   reverse(d, dt, lambda, rho, out_x, out_u);
 }
 
@@ -616,8 +630,7 @@ void AnalyticDynamics::calcDiff(DynamicsData& data, const VecRef& x, const VecRe
   const int n = nv();
   d.holds_values = false;
   forwardKinematics(d, x.head(n));
-  site(d, true);
-  siteRotation(d, true);
+  frames(d, true);
   dynamics(d, x.tail(n), u, true);
   derivatives(d, dt);
   integrate(d, x, dt);
@@ -627,8 +640,7 @@ void AnalyticDynamics::kinematics(DynamicsData& data, const VecRef& q, bool with
   auto& d = static_cast<AnalyticData&>(data);
   d.holds_values = false;
   forwardKinematics(d, q);
-  site(d, with_jacobian);
-  siteRotation(d, with_jacobian);
+  frames(d, with_jacobian);
 }
 
 }  // namespace mpc

@@ -3,8 +3,8 @@
 //
 // From MuJoCo: model parameters only, read once from the mjModel (tree
 // topology, body and joint frames, masses and inertias, joint axes, anchors and
-// qpos0, armature, damping, the end-effector site, gravity). Computed here:
-// everything else: forward kinematics, the site position and Jacobian, M(q)
+// qpos0, armature, damping, the sites, gravity). Computed here: everything
+// else: forward kinematics, the frames' poses and Jacobians, M(q)
 // (composite rigid bodies), b(q, v) and g(q) (recursive Newton-Euler), the
 // accelerations (a sparse L^T D L factorisation of M), and the RNEA
 // derivatives dID/dq, dID/dv, from which da/dx = -M^-1 dID/dx and
@@ -66,8 +66,10 @@ class AnalyticDynamics : public DynamicsProvider {
   };
 
   void forwardKinematics(AnalyticData& d, const VecRef& q) const;
-  void site(AnalyticData& d, bool with_jacobian) const;
-  void siteRotation(AnalyticData& d, bool with_jacobian) const;
+  // Every frame of d at the kinematics already computed.
+  void frames(AnalyticData& d, bool with_jacobian) const;
+  void site(AnalyticData& d, Frame& f, bool with_jacobian) const;
+  void siteRotation(AnalyticData& d, Frame& f, bool with_jacobian) const;
   // M and its factor, b, g and a = M^-1 (u - b - D v) at the kinematics
   // already computed; with_momenta also fills what the derivatives need.
   void dynamics(AnalyticData& d, const VecRef& v, const VecRef& u, bool with_momenta) const;
@@ -87,9 +89,12 @@ class AnalyticDynamics : public DynamicsProvider {
 
   std::vector<Body> bodies_;  // bodies_[0] is the world
   std::vector<Dof> dofs_;
-  int site_body_;
-  Eigen::Vector3d site_pos_;
-  Eigen::Matrix3d site_rot_;  // in its body's frame
+  struct Site {
+    int body;
+    Eigen::Vector3d pos;
+    Eigen::Matrix3d rot;  // in its body's frame
+  };
+  std::vector<Site> sites_;  // every site of the model, by id
   Eigen::Vector3d gravity_;  // zero when the model disables gravity
 };
 

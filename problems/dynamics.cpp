@@ -9,12 +9,27 @@ DynamicsData::DynamicsData(int nv)
     : x_next(Vec::Zero(2 * nv)),
       fx(Mat::Zero(2 * nv, 2 * nv)),
       fu(Mat::Zero(2 * nv, nv)),
-      ee_pos(Eigen::Vector3d::Zero()),
-      ee_jac(Matrix3X::Zero(3, nv)),
-      ee_rot(Eigen::Matrix3d::Identity()),
-      ee_ang_jac(Matrix3X::Zero(3, nv)),
       gravity(Vec::Zero(nv)),
       gravity_dq(Mat::Zero(nv, nv)) {}
+
+int DynamicsData::addFrame(int site, bool rotation) {
+  for (int i = 0; i < frameCount(); ++i)
+    if (frames_[i].site == site) {
+      if (rotation) setRotation(i, true);
+      return i;
+    }
+  const int nv = static_cast<int>(gravity.size());
+  frames_.push_back({site, rotation, Eigen::Vector3d::Zero(), Matrix3X::Zero(3, nv),
+                     Eigen::Matrix3d::Identity(), Matrix3X::Zero(3, nv)});
+  ++frames_version_;
+  return frameCount() - 1;
+}
+
+void DynamicsData::setRotation(int index, bool rotation) {
+  if (frames_[index].rotation == rotation) return;
+  frames_[index].rotation = rotation;
+  ++frames_version_;
+}
 
 void DynamicsProvider::ensureCalc(DynamicsData& data, const VecRef& x, const VecRef& u,
                                   double dt) const {

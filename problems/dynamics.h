@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "problems/model.h"
 #include "problems/registry.h"
@@ -21,24 +22,45 @@ using Mat = Eigen::MatrixXd;
 using Matrix3X = Eigen::Matrix<double, 3, Eigen::Dynamic>;
 using VecRef = Eigen::Ref<const Eigen::VectorXd>;
 
-// Per-node results and scratch. Allocated once by createData(); the calls
-// below only write into it. x = (q, v): nx = 2 nv, nu = nv.
+// A site's pose at q and its Jacobians, for the residuals that read the site.
+struct Frame {
+  int site;              // the model's site id
+  bool rotation;         // rot and ang_jac are computed too
+  Eigen::Vector3d pos;   // world frame
+  Matrix3X jac;          // d pos / dq, 3 x nv
+  Eigen::Matrix3d rot;   // world from site, with pos
+  Matrix3X ang_jac;      // its world-frame angular velocity Jacobian, 3 x nv, with jac
+};
+
+// Per-node results and scratch. Allocated once by createData() and
+// addFrame(); the calls below only write into it. x = (q, v): nx = 2 nv, nu = nv.
 struct DynamicsData {
   explicit DynamicsData(int nv);
   virtual ~DynamicsData() = default;
 
+  // The index of the site's frame, added unless there is one; asking for the
+  // rotation turns it on. The list only grows, so an index stays valid.
+  int addFrame(int site, bool rotation);
+  // Whether a frame's rotation is computed: a node computes it only where a
+  // term on there reads it, so that the default cost does not pay for it.
+  void setRotation(int index, bool rotation);
+  int frameCount() const { return static_cast<int>(frames_.size()); }
+  const Frame& frame(int index) const { return frames_[index]; }
+  // For the providers, which write pos, jac, rot and ang_jac.
+  Frame& frame(int index) { return frames_[index]; }
+  // Changes with the list and the rotation flags, for a provider that reuses
+  // what it computed (analytic).
+  unsigned framesVersion() const { return frames_version_; }
+
   Vec x_next;             // f(x, u)
   Mat fx;                 // df/dx, nx x nx
   Mat fu;                 // df/du, nx x nu
-  Eigen::Vector3d ee_pos; // end-effector site position at q (world frame)
-  Matrix3X ee_jac;        // d ee_pos / dq, 3 x nv
-  // The site's rotation is computed only for nodes whose cost reads it (the
-  // OCP sets this flag), so that the default cost does not pay for it.
-  bool with_site_rotation = false;
-  Eigen::Matrix3d ee_rot;  // site rotation at q (world from site), with ee_pos
-  Matrix3X ee_ang_jac;     // its world-frame angular velocity Jacobian, 3 x nv, with ee_jac
   Vec gravity;            // g(q): the torque that holds the arm still
   Mat gravity_dq;         // dg/dq, nv x nv
+
+ private:
+  std::vector<Frame> frames_;
+  unsigned frames_version_ = 0;
 };
 
 class DynamicsProvider {
@@ -47,13 +69,13 @@ class DynamicsProvider {
   virtual std::string name() const = 0;
   virtual std::unique_ptr<DynamicsData> createData() const = 0;
 
-  // x_next, ee_pos and gravity. Here and below, ee_rot comes with ee_pos and
-  // ee_ang_jac with ee_jac when data.with_site_rotation.
+  // x_next, every frame's pos and gravity. Here and below, a frame's rot
+  // comes with its pos and its ang_jac with its jac where its rotation is on.
   virtual void calc(DynamicsData& data, const VecRef& x, const VecRef& u, double dt) const = 0;
-  // Everything calc() writes, plus fx, fu, ee_jac and gravity_dq.
+  // Everything calc() writes, plus fx, fu, the frames' jac and gravity_dq.
   virtual void calcDiff(DynamicsData& data, const VecRef& x, const VecRef& u,
                         double dt) const = 0;
-  // ee_pos at q, and ee_jac when with_jacobian (the terminal node needs no more).
+  // The frames' pos at q, and jac when with_jacobian (the terminal node needs no more).
   virtual void kinematics(DynamicsData& data, const VecRef& q, bool with_jacobian) const = 0;
 
   // What calc() leaves, at (x, u, dt). A provider that records the arguments
@@ -68,7 +90,7 @@ class DynamicsProvider {
   // of a cost in the residual u - g(q), whose q-derivative thus enters out_x
   // (the OCP's torque term: rho = its lu). out_x and out_u get sizes nx and nu
   // (no allocation when they have them) and must not alias lambda or rho.
-  // Leaves in data what calc() leaves plus ee_jac, all at (x, u, dt); fx, fu
+  // Leaves in data what calc() leaves plus the frames' jac, at (x, u, dt); fx, fu
   // and gravity_dq are unspecified after it. Calling calc() first is never
   // required: a provider that records its arguments (analytic) reuses the
   // values of a calc(), ensureCalc() or vjp() on data at exactly (x, u, dt)

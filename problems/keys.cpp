@@ -42,6 +42,23 @@ std::optional<Eigen::Quaterniond> unitQuaternion(Params& p, const std::string& k
   return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
 }
 
+Site site(Params& p, const std::string& key, const ArmModel& arm) {
+  if (!p.has(key)) return {arm.eeSite(), ""};
+  const std::string name = p.string(key, "");
+  const mjModel* m = arm.mj();
+  const int id = mj_name2id(m, mjOBJ_SITE, name.c_str());
+  if (id < 0) {
+    std::string sites;
+    for (int s = 0; s < m->nsite; ++s) {
+      const char* n = mj_id2name(m, mjOBJ_SITE, s);
+      sites += (s ? ", " : "") + std::string(n ? n : "#" + std::to_string(s));
+    }
+    fail(p.keyPath(key), "no site named '" + name + "' in model " + arm.path() + " (sites: " +
+                             sites + ")");
+  }
+  return {id, name};
+}
+
 void require(Params& p, const std::string& key) {
   if (!p.has(key)) fail(p.keyPath(key), "required (it has no default)");
 }

@@ -39,6 +39,17 @@ Vec nonNegativeVector(Params& p, const std::string& key, const Vec& fallback, in
 // digits, are unit within 1e-3: harness/tasks/trajectory.cpp.)
 std::optional<Eigen::Quaterniond> unitQuaternion(Params& p, const std::string& key);
 
+// A site of the arm's model, as a config entry names it: its id, and its
+// name as given, "" when the key was absent.
+struct Site {
+  int id;
+  std::string given;
+};
+// The site named at key, or the config's ee_site (arm.eeSite()) when the key
+// is absent; throws naming the key path and listing the model's sites on a
+// name it has no site of.
+Site site(Params& p, const std::string& key, const ArmModel& arm);
+
 // The entry the key names (fallback when the key is absent); throws naming
 // the key path, with the registry's "unknown <what> 'x' (valid: ...)".
 template <class Entry>

@@ -19,12 +19,15 @@ struct MujocoFdDynamics::Data : DynamicsData {
 };
 
 namespace {
-// The site's position, and its rotation when the data asks for it, from mj's kinematics.
-void readSite(DynamicsData& d, const mjData* mj, int site) {
-  d.ee_pos = Eigen::Map<const Eigen::Vector3d>(mj->site_xpos + 3 * site);
-  if (d.with_site_rotation)
-    d.ee_rot =
-        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mj->site_xmat + 9 * site);
+// The frames' positions, and rotations where asked, from mj's kinematics.
+void readSites(DynamicsData& d, const mjData* mj) {
+  for (int i = 0; i < d.frameCount(); ++i) {
+    Frame& f = d.frame(i);
+    f.pos = Eigen::Map<const Eigen::Vector3d>(mj->site_xpos + 3 * f.site);
+    if (f.rotation)
+      f.rot = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mj->site_xmat +
+                                                                             9 * f.site);
+  }
 }
 }  // namespace
 
@@ -67,7 +70,7 @@ void MujocoFdDynamics::calc(DynamicsData& data, const VecRef& x, const VecRef& u
                             double dt) const {
   auto& d = static_cast<Data&>(data);
   step(d, x, u, dt, d.x_next);
-  readSite(d, d.mj.get(), model_->eeSite());
+  readSites(d, d.mj.get());
   gravity(d, x.head(nv()), d.gravity);
 }
 
@@ -118,13 +121,16 @@ void MujocoFdDynamics::kinematics(DynamicsData& data, const VecRef& q, bool with
   mjData* mj = d.mj.get();
   Eigen::Map<Vec>(mj->qpos, n) = q;
   mj_kinematics(m, mj);
-  readSite(d, mj, model_->eeSite());
+  readSites(d, mj);
   if (!with_jacobian) return;
   mj_comPos(m, mj);
-  mj_jacSite(m, mj, d.jac_row_major.data(),
-             d.with_site_rotation ? d.ang_jac_row_major.data() : nullptr, model_->eeSite());
-  d.ee_jac = d.jac_row_major;
-  if (d.with_site_rotation) d.ee_ang_jac = d.ang_jac_row_major;
+  for (int i = 0; i < d.frameCount(); ++i) {
+    Frame& f = d.frame(i);
+    mj_jacSite(m, mj, d.jac_row_major.data(), f.rotation ? d.ang_jac_row_major.data() : nullptr,
+               f.site);
+    f.jac = d.jac_row_major;
+    if (f.rotation) f.ang_jac = d.ang_jac_row_major;
+  }
 }
 
 }  // namespace mpc

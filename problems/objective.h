@@ -21,13 +21,14 @@ class ObjectiveExtension {
   // Makes the rolled-out states xs the iterate (the nodes' data as the
   // rollout left them) and returns sum_k P_k there.
   virtual double evaluate(const Ocp& ocp, const std::vector<Vec>& xs) = 0;
-  // lx += dP_k/dx at the iterate's x_k (k = 1..N; d holds ee_pos and ee_jac at x's q).
+  // lx += dP_k/dx at the iterate's x_k (k = 1..N; d holds its frames' pos and
+  // jac at x's q).
   virtual void addStateGradient(int k, const DynamicsData& d, const VecRef& x, Vec& lx) const = 0;
   // lx as addStateGradient and lxx += P_k's Gauss-Newton Hessian there.
   virtual void addGaussNewton(int k, const DynamicsData& d, const VecRef& x, Vec& lx,
                               Mat& lxx) = 0;
   // P_k at a trial state (a line search's), leaving the iterate as it is;
-  // d holds ee_pos at x's q.
+  // d holds its frames' pos at x's q.
   virtual double trialValue(int k, const DynamicsData& d, const VecRef& x) = 0;
   // After iteration `iteration` (0-based within the solve) of the iterate
   // last evaluated; returns sum_k P_k at that iterate as it is now (an

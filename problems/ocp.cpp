@@ -43,25 +43,53 @@ Ocp::Ocp(std::shared_ptr<const DynamicsProvider> dynamics, OcpSettings settings)
       nv_(dynamics_->nv()),
       costs_(settings_.costs),
       constraints_(settings_.constraints, nv_),
-      scratch_(dynamics_->createData()),
       lambda_(2 * nv_),
       lambda_next_(2 * nv_) {
   x0_ = settings_.x_ref;
   const int N = horizon();
   nodes_.reserve(N + 1);
+  // Every node registers the same frames in the same order: the families'
+  // scratch, shared by the nodes, records one index per site for all.
   for (int k = 0; k <= N; ++k) {
     NodeData& n =
         nodes_.emplace_back(dynamics_->createData(), costs_.createData(k == N), nx(), nu());
-    updateNeeds(n);
+    for (int i = 0; i < costs_.size(); ++i)
+      costs_[i].residual().addFrames(*n.costs[i].residual, *n.dyn);
+    constraints_.addFrames(*n.dyn);
+    updateRotations(n);
   }
+  scratch_ = createData();
+}
+
+std::unique_ptr<DynamicsData> Ocp::createData() const {
+  std::unique_ptr<DynamicsData> d = dynamics_->createData();
+  const DynamicsData& first = *nodes_[0].dyn;
+  for (int f = 0; f < first.frameCount(); ++f) d->addFrame(first.frame(f).site, false);
+  return d;
 }
 
 void Ocp::requireNode(int node) const {
   require(node >= 0 && node <= horizon(), "cost term node out of range");
 }
 
-void Ocp::updateNeeds(NodeData& n) const {
-  n.dyn->with_site_rotation = costs_.needs(n.costs, kNeedsSiteRotation);
+void Ocp::updateRotations(NodeData& n) const {
+  // Whether r, evaluated with d, reads frame f's rotation.
+  const auto reads = [](const Residual& r, const ResidualData& d, int f) {
+    for (size_t j = 0; j < r.sites().size(); ++j)
+      if (r.sites()[j].rotation && d.frames[j] == f) return true;
+    return false;
+  };
+  DynamicsData& dyn = *n.dyn;
+  for (int f = 0; f < dyn.frameCount(); ++f) {
+    bool rotation = false;
+    for (int i = 0; i < costs_.size(); ++i) {
+      const CostData& term = n.costs[i];
+      rotation = rotation || (term.weight > 0 && reads(costs_[i].residual(), *term.residual, f));
+    }
+    for (const ConstraintSet::Family& c : constraints_.families())
+      rotation = rotation || reads(*c.residual, *c.scratch->data, f);
+    dyn.setRotation(f, rotation);
+  }
 }
 
 void Ocp::setInitialState(const VecRef& x0) {
@@ -86,7 +114,7 @@ void Ocp::setWeight(TermId term, int node, double weight) {
           "a term without a terminal part has weight 0 at the terminal node");
   NodeData& n = nodes_[node];
   n.costs[term.index].weight = weight;
-  updateNeeds(n);
+  updateRotations(n);
   derivatives_current_ = false;
 }
 
@@ -186,7 +214,7 @@ double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std
     NodeData& n = nodes_[k];
     const VecRef x = xs[k], u = us[k];
     const NodePoint p{x, u, *n.dyn};
-    // rho = lg needs g(q) before the products; they leave the site Jacobians
+    // rho = lg needs g(q) before the products; they leave the frames' Jacobians
     // that the other terms need.
     dynamics_->ensureCalc(*n.dyn, x, u, dt());
     clearGradient(n);
@@ -207,7 +235,8 @@ double Ocp::gradient(const std::vector<Vec>& xs, const std::vector<Vec>& us, std
 // scratch there is overwritten, which every pass recomputes before it reads.
 TermValues Ocp::runningTerms(const VecRef& x, const VecRef& u) {
   NodeData& first = nodes_[0];
-  scratch_->with_site_rotation = first.dyn->with_site_rotation;
+  for (int f = 0; f < scratch_->frameCount(); ++f)
+    scratch_->setRotation(f, first.dyn->frame(f).rotation);
   dynamics_->calc(*scratch_, x, u, dt());
   TermValues terms;
   costs_.value(first.costs, {x, u, *scratch_}, &terms);

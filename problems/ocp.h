@@ -148,14 +148,18 @@ class Ocp {
   TermValues runningTerms(const VecRef& x, const VecRef& u);
   // g(q), the gravity-compensation torque.
   Vec gravity(const VecRef& q);
+  // A dynamics cache with the nodes' frames (rotations off), on which the
+  // terms' and the families' data evaluate as on a node's (the constraints
+  // at the plant's state).
+  std::unique_ptr<DynamicsData> createData() const;
 
  private:
-  // Reads ee_pos, gravity (running) and their derivatives from n.dyn.
+  // Reads the frames, gravity (running) and their derivatives from n.dyn.
   void costDerivatives(NodeData& n, const VecRef& x, const VecRef& u, bool terminal,
                        bool hessians) const;
   void requireNode(int node) const;
-  // The node's dynamics compute the site's rotation iff a term on there reads it.
-  void updateNeeds(NodeData& n) const;
+  // The node's dynamics compute a frame's rotation iff a term on there reads it.
+  void updateRotations(NodeData& n) const;
 
   std::shared_ptr<const DynamicsProvider> dynamics_;
   OcpSettings settings_;

@@ -8,12 +8,13 @@
 // The Jacobians are used in two forms. jacobians() writes them dense, for a
 // caller that needs the matrices (tests, constraint solvers). The cost's hot
 // paths use the products addVjp (R^T g) and addGaussNewton (R^T R) instead,
-// which each residual writes for its structure (diagonal, or the provider's
+// which each residual writes for its structure (diagonal, or a frame's
 // 3 x nv site Jacobian), so that no dense Jacobian is formed per iteration.
 #pragma once
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "problems/dynamics.h"
 
@@ -37,13 +38,17 @@ struct CostDerivatives {
   Mat lxx, luu, lux;  // Gauss-Newton; lux is nu x nx
 };
 
-// What a residual reads from DynamicsData besides x and u: the providers fill
-// the site's rotation only for nodes whose terms ask for it.
+// What a residual reads from DynamicsData besides x, u and its sites' frames.
 enum Needs : unsigned {
-  kNeedsSitePosition = 1u << 0,  // ee_pos, and ee_jac for derivatives
-  kNeedsSiteRotation = 1u << 1,  // ee_rot, and ee_ang_jac for derivatives
-  kNeedsGravity = 1u << 2,       // gravity, and gravity_dq for derivatives
-  kNeedsControl = 1u << 3,       // u: the term has no terminal part
+  kNeedsGravity = 1u << 0,  // gravity, and gravity_dq for derivatives
+  kNeedsControl = 1u << 1,  // u: the term has no terminal part
+};
+
+// A site whose frame a residual reads: pos (and jac for derivatives), and
+// rot (and ang_jac) when rotation.
+struct SiteRequest {
+  int site;  // the model's site id
+  bool rotation;
 };
 
 // Per-node scratch and per-node parameters (a target) of one residual. A
@@ -53,6 +58,9 @@ struct ResidualData {
   explicit ResidualData(int size) : r(Vec::Zero(size)) {}
   virtual ~ResidualData() = default;
   Vec r;
+  // The DynamicsData frame of each of the residual's sites(), in their order
+  // (Residual::addFrames).
+  std::vector<int> frames;
 };
 
 // What a residual's factory may read besides its config entry: the model (the
@@ -72,10 +80,18 @@ struct TermContext {
 // what differs per node lives in its data.
 class Residual {
  public:
-  Residual(int size, unsigned needs) : size_(size), needs_(needs) {}
+  Residual(int size, unsigned needs, std::vector<SiteRequest> sites = {})
+      : size_(size), needs_(needs), sites_(std::move(sites)) {}
   virtual ~Residual() = default;
   int size() const { return size_; }
   unsigned needs() const { return needs_; }
+  const std::vector<SiteRequest>& sites() const { return sites_; }
+  // Registers sites() as frames of dyn, where d is evaluated, and records
+  // their indices in d.frames.
+  void addFrames(ResidualData& d, DynamicsData& dyn) const {
+    d.frames.clear();
+    for (const SiteRequest& s : sites_) d.frames.push_back(dyn.addFrame(s.site, s.rotation));
+  }
   virtual std::unique_ptr<ResidualData> createData() const {
     return std::make_unique<ResidualData>(size_);
   }
@@ -101,6 +117,7 @@ class Residual {
  private:
   int size_;
   unsigned needs_;
+  std::vector<SiteRequest> sites_;
 };
 
 }  // namespace mpc

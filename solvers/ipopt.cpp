@@ -97,7 +97,7 @@ class OcpNlp : public Ipopt::TNLP {
   bool eval_g(Index, const Number* w, bool new_x, Index, Number* g) override {
     setPoint(w, new_x);
     if (!evaluate()) return false;
-    // ocp.step and ocp.terminalCost left ee_pos at x_1..x_N in the nodes.
+    // ocp.step and ocp.terminalCost left the frames' positions at x_1..x_N in the nodes.
     const ConstraintSet& constraints = ocp_.constraints();
     for (int k = 0; k < N_; ++k) {
       Eigen::Map<Vec>(g + k * nx_, nx_) = xs_[k + 1] - f_[k];

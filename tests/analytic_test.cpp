@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "problems/dynamics.h"
+#include "support.h"
 
 namespace mpc {
 namespace {
@@ -188,7 +189,7 @@ class AnalyticModels : public ::testing::TestWithParam<std::string> {
   void SetUp() override {
     arm_ = loadModel(GetParam());
     provider_ = makeDynamicsProvider("analytic", arm_);
-    data_ = provider_->createData();
+    data_ = test::eeData(*provider_);
     n_ = arm_->nv();
   }
   std::shared_ptr<const ArmModel> arm_;
@@ -225,9 +226,9 @@ TEST_P(AnalyticModels, GravityAndSiteMatchMujoco) {
     provider_->calc(*data_, x, sample.u(), 0.01);
     EXPECT_LE(relativeError(data_->gravity, mujoco.gravity(q)), 1e-9) << "trial " << trial;
     const Eigen::Vector3d site = mujoco.site(q);
-    EXPECT_LE((data_->ee_pos - site).norm(), 1e-12) << "trial " << trial;
+    EXPECT_LE((data_->frame(0).pos - site).norm(), 1e-12) << "trial " << trial;
     provider_->kinematics(*data_, q, false);
-    EXPECT_LE((data_->ee_pos - site).norm(), 1e-12) << "trial " << trial;
+    EXPECT_LE((data_->frame(0).pos - site).norm(), 1e-12) << "trial " << trial;
   }
 }
 
@@ -249,7 +250,7 @@ Vec derivative(F f, Vec z, int i, double h) {
 TEST_P(AnalyticModels, DerivativesMatchFiniteDifferences) {
   Sampler sample(*arm_, 3);
   const double dt = 0.05, h = 5e-4, tolerance = 1e-7;
-  auto scratch = provider_->createData();
+  auto scratch = test::eeData(*provider_);
   for (int trial = 0; trial < 10; ++trial) {
     const Vec x = sample.x(), u = sample.u();
     provider_->calc(*scratch, x, u, dt);
@@ -257,7 +258,7 @@ TEST_P(AnalyticModels, DerivativesMatchFiniteDifferences) {
     // calcDiff's values come from the path that also prepares derivatives.
     EXPECT_LE(relativeError(data_->x_next, scratch->x_next), 1e-14);
     EXPECT_LE(relativeError(data_->gravity, scratch->gravity), 1e-14);
-    EXPECT_LE((data_->ee_pos - scratch->ee_pos).norm(), 1e-14);
+    EXPECT_LE((data_->frame(0).pos - scratch->frame(0).pos).norm(), 1e-14);
 
     const auto step = [&](const Vec& xx, const Vec& uu) {
       provider_->calc(*scratch, xx, uu, dt);
@@ -271,7 +272,7 @@ TEST_P(AnalyticModels, DerivativesMatchFiniteDifferences) {
     };
     const auto site = [&](const Vec& q) {
       provider_->kinematics(*scratch, q, false);
-      return Vec(scratch->ee_pos);
+      return Vec(scratch->frame(0).pos);
     };
     Mat fx(2 * n_, 2 * n_), fu(2 * n_, n_), gravity_dq(n_, n_), ee_jac(3, n_);
     for (int i = 0; i < 2 * n_; ++i)
@@ -294,11 +295,11 @@ TEST_P(AnalyticModels, DerivativesMatchFiniteDifferences) {
             << "trial " << trial << ", fx block (" << r << ", " << c << ")";
     EXPECT_LE(relativeError(data_->fu, fu), tolerance) << "trial " << trial;
     EXPECT_LE(relativeError(data_->gravity_dq, gravity_dq), tolerance) << "trial " << trial;
-    EXPECT_LE(relativeError(data_->ee_jac, ee_jac), tolerance) << "trial " << trial;
+    EXPECT_LE(relativeError(data_->frame(0).jac, ee_jac), tolerance) << "trial " << trial;
 
-    auto kin = provider_->createData();
+    auto kin = test::eeData(*provider_);
     provider_->kinematics(*kin, x.head(n_), true);
-    EXPECT_LE(relativeError(kin->ee_jac, data_->ee_jac), 1e-14) << "trial " << trial;
+    EXPECT_LE(relativeError(kin->frame(0).jac, data_->frame(0).jac), 1e-14) << "trial " << trial;
   }
 }
 
@@ -334,7 +335,7 @@ TEST_P(AnalyticModels, VectorJacobianProductsMatchTheJacobians) {
   Sampler sample(*arm_, 4);
   std::mt19937 rng(5);
   const double dt = 0.05, tolerance = 1e-10;
-  auto reference = provider_->createData();
+  auto reference = test::eeData(*provider_);
   for (int trial = 0; trial < 20; ++trial) {
     const Vec x = sample.x(), u = sample.u();
     provider_->calcDiff(*reference, x, u, dt);
@@ -343,7 +344,7 @@ TEST_P(AnalyticModels, VectorJacobianProductsMatchTheJacobians) {
     const Vec zero_lambda = Vec::Zero(2 * n_), zero_rho = Vec::Zero(n_);
     for (const auto& [l, r] : {std::pair{lambda, zero_rho}, std::pair{zero_lambda, rho},
                                std::pair{lambda, rho}}) {
-      auto data = provider_->createData();
+      auto data = test::eeData(*provider_);
       Vec out_x, out_u;
       provider_->vjp(*data, x, u, dt, l, r, out_x, out_u);
       const Products expected = fromJacobians(*reference, l, r);
@@ -353,8 +354,9 @@ TEST_P(AnalyticModels, VectorJacobianProductsMatchTheJacobians) {
       EXPECT_LE(relativeError(out_u, expected.u), tolerance) << "trial " << trial;
       EXPECT_LE(relativeError(data->x_next, reference->x_next), 1e-14) << "trial " << trial;
       EXPECT_LE(relativeError(data->gravity, reference->gravity), 1e-14) << "trial " << trial;
-      EXPECT_LE((data->ee_pos - reference->ee_pos).norm(), 1e-14) << "trial " << trial;
-      EXPECT_LE(relativeError(data->ee_jac, reference->ee_jac), 1e-14) << "trial " << trial;
+      EXPECT_LE((data->frame(0).pos - reference->frame(0).pos).norm(), 1e-14) << "trial " << trial;
+      EXPECT_LE(relativeError(data->frame(0).jac, reference->frame(0).jac), 1e-14)
+          << "trial " << trial;
     }
   }
 }
@@ -370,7 +372,7 @@ TEST_P(AnalyticModels, VectorJacobianProductsReuseOnlyWhatIsCurrent) {
   Vec changed_v = x;
   changed_v[2 * n_ - 1] += 0.1;
   const Vec lambda = gaussian(rng, 2 * n_), rho = gaussian(rng, n_);
-  auto reference = provider_->createData();
+  auto reference = test::eeData(*provider_);
   provider_->calcDiff(*reference, x, u, dt);
   const Products expected = fromJacobians(*reference, lambda, rho);
 
@@ -404,7 +406,7 @@ TEST_P(AnalyticModels, VectorJacobianProductsReuseOnlyWhatIsCurrent) {
        }},
   };
   for (const auto& [what, prepare] : before) {
-    auto data = provider_->createData();
+    auto data = test::eeData(*provider_);
     prepare(*data);
     Vec out_x, out_u;
     provider_->vjp(*data, x, u, dt, lambda, rho, out_x, out_u);
@@ -415,15 +417,16 @@ TEST_P(AnalyticModels, VectorJacobianProductsReuseOnlyWhatIsCurrent) {
     EXPECT_LE(relativeError(out_u, expected.u), 1e-10) << "after " << what;
     EXPECT_LE(relativeError(data->x_next, reference->x_next), 1e-14) << "after " << what;
     EXPECT_LE(relativeError(data->gravity, reference->gravity), 1e-14) << "after " << what;
-    EXPECT_LE((data->ee_pos - reference->ee_pos).norm(), 1e-14) << "after " << what;
-    EXPECT_LE(relativeError(data->ee_jac, reference->ee_jac), 1e-14) << "after " << what;
+    EXPECT_LE((data->frame(0).pos - reference->frame(0).pos).norm(), 1e-14) << "after " << what;
+    EXPECT_LE(relativeError(data->frame(0).jac, reference->frame(0).jac), 1e-14)
+        << "after " << what;
 
-    auto values = provider_->createData();
+    auto values = test::eeData(*provider_);
     prepare(*values);
     provider_->ensureCalc(*values, x, u, dt);
     EXPECT_LE(relativeError(values->x_next, reference->x_next), 1e-14) << "after " << what;
     EXPECT_LE(relativeError(values->gravity, reference->gravity), 1e-14) << "after " << what;
-    EXPECT_LE((values->ee_pos - reference->ee_pos).norm(), 1e-14) << "after " << what;
+    EXPECT_LE((values->frame(0).pos - reference->frame(0).pos).norm(), 1e-14) << "after " << what;
   }
 }
 

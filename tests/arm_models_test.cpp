@@ -63,9 +63,8 @@ TEST_P(EveryModel, AnalyticDerivativesAgreeWithCenteredMujocoFd) {
   const int n = arm->nv();
   auto analytic = makeDynamicsProvider("analytic", arm);
   MujocoFdDynamics fd(arm, true);
-  auto a = analytic->createData();
-  auto b = fd.createData();
-  a->with_site_rotation = b->with_site_rotation = true;
+  auto a = test::eeData(*analytic, true);
+  auto b = test::eeData(fd, true);
   const double dt = 0.01;
   const Mat offsets[2] = {Mat::Zero(n, n), Mat::Identity(n, n)};
   std::mt19937 rng(16);
@@ -82,9 +81,10 @@ TEST_P(EveryModel, AnalyticDerivativesAgreeWithCenteredMujocoFd) {
                 1e-6)
           << "trial " << trial << ", fx velocity rows, block " << c;
     EXPECT_LT(test::relativeError(b->fu, a->fu), 1e-6) << "trial " << trial;
-    EXPECT_LT(test::relativeError(b->ee_jac, a->ee_jac), 1e-9) << "trial " << trial;
-    EXPECT_LT(test::relativeError(b->ee_rot, a->ee_rot), 1e-12) << "trial " << trial;
-    EXPECT_LT(test::relativeError(b->ee_ang_jac, a->ee_ang_jac), 1e-9) << "trial " << trial;
+    EXPECT_LT(test::relativeError(b->frame(0).jac, a->frame(0).jac), 1e-9) << "trial " << trial;
+    EXPECT_LT(test::relativeError(b->frame(0).rot, a->frame(0).rot), 1e-12) << "trial " << trial;
+    EXPECT_LT(test::relativeError(b->frame(0).ang_jac, a->frame(0).ang_jac), 1e-9)
+        << "trial " << trial;
     EXPECT_LT(test::relativeError(b->gravity, a->gravity), 1e-9) << "trial " << trial;
     EXPECT_LT(test::relativeError(b->gravity_dq, a->gravity_dq), 1e-6) << "trial " << trial;
   }

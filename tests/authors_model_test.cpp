@@ -267,8 +267,8 @@ TEST(AuthorsModel, AnalyticDerivativesAgreeWithCenteredMujocoFd) {
   const auto& arm = test::authorsArm();
   auto analytic = makeDynamicsProvider("analytic", arm);
   MujocoFdDynamics fd(arm, true);
-  auto a = analytic->createData();
-  auto b = fd.createData();
+  auto a = test::eeData(*analytic);
+  auto b = test::eeData(fd);
   std::mt19937 rng(12);
   for (int trial = 0; trial < 10; ++trial) {
     const Vec x = test::randomState(rng, *arm);
@@ -278,7 +278,7 @@ TEST(AuthorsModel, AnalyticDerivativesAgreeWithCenteredMujocoFd) {
     EXPECT_LT(test::relativeError(b->x_next, a->x_next), 1e-12) << "trial " << trial;
     EXPECT_LT(test::relativeError(b->fx, a->fx), 1e-6) << "trial " << trial;
     EXPECT_LT(test::relativeError(b->fu, a->fu), 1e-6) << "trial " << trial;
-    EXPECT_LT(test::relativeError(b->ee_jac, a->ee_jac), 1e-9) << "trial " << trial;
+    EXPECT_LT(test::relativeError(b->frame(0).jac, a->frame(0).jac), 1e-9) << "trial " << trial;
     EXPECT_LT(test::relativeError(b->gravity, a->gravity), 1e-9) << "trial " << trial;
     EXPECT_LT(test::relativeError(b->gravity_dq, a->gravity_dq), 1e-6) << "trial " << trial;
   }

@@ -142,7 +142,7 @@ TEST_F(AuthorsOcp, CostAfterTheStartEqualsTheHandComputation) {
       handCost(*config.arm, x0, fixedTorques(ocp), targets, {30, 30, 30, 30, 30, 30});
   EXPECT_NEAR(ocpCost(t), hand.total, 1e-9 * hand.total);
   // The OCP's end-effector point is MuJoCo's site: the same terminal position.
-  EXPECT_LT((ocp.node(5).dyn->ee_pos - hand.terminal_ee).norm(), 1e-12);
+  EXPECT_LT((ocp.node(5).dyn->frame(0).pos - hand.terminal_ee).norm(), 1e-12);
 }
 
 }  // namespace

@@ -52,6 +52,10 @@ TEST(ConstraintConfig, ErrorsNameTheKey) {
       c + ": --set constraints.ee_half_spaces[0].normal: must be a unit vector (its norm is 2)");
   EXPECT_EQ(loadError(c, {"constraints.ee_half_spaces=[{\"normal\":[0,0,1]}]"}),
             c + ": --set constraints.ee_half_spaces[0].offset_m: is required (metres)");
+  EXPECT_EQ(loadError(c, {"constraints.ee_half_spaces=[{\"normal\":[0,0,1],\"offset_m\":1,"
+                          "\"site\":\"foo\"}]"}),
+            c + ": --set constraints.ee_half_spaces[0].site: no site named 'foo' in model " +
+                MPC_SOURCE_DIR + "/problems/models/iiwa14_authors.xml (sites: ee)");
   EXPECT_EQ(loadError(c, {"constraints.joint_positon.enabled=true"}),
             c + ": constraints.joint_positon: unknown key");
   EXPECT_NE(loadError(c, {"constraints.joint_position.enabled=true",

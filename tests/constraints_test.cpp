@@ -31,9 +31,10 @@ Settings allFamilies(const ArmModel& arm) {
       0.8 * Eigen::Map<const Eigen::Matrix<double, 2, 7>>(arm.mj()->jnt_range).row(1).transpose();
   s.joint_lower_rad = -s.joint_upper_rad;
   s.joint_velocity_rad_s = kukaIiwa14VelocityLimits();
-  s.ee_half_spaces = {{Eigen::Vector3d(0, 0, -1), -0.2},
-                      {Eigen::Vector3d(0, 1, 0), 0.1},
-                      {Eigen::Vector3d(0.6, 0.8, 0), 0.5}};
+  const keys::Site ee{arm.eeSite(), ""};
+  s.ee_half_spaces = {{Eigen::Vector3d(0, 0, -1), -0.2, ee},
+                      {Eigen::Vector3d(0, 1, 0), 0.1, ee},
+                      {Eigen::Vector3d(0.6, 0.8, 0), 0.5, ee}};
   return s;
 }
 
@@ -66,6 +67,7 @@ TEST(Constraints, ValuesAreSignedDistancesToTheBounds) {
   const Settings s = allFamilies(*test::arm());
   const ConstraintSet set(s.families(), 7);
   auto d = provider->createData();
+  set.addFrames(*d);
   Vec x = Vec::Zero(14);
   x.head(7) = paperInitialConfiguration();
   x[0] = s.joint_upper_rad[0];         // joint 0 at its upper bound
@@ -83,10 +85,12 @@ TEST(Constraints, ValuesAreSignedDistancesToTheBounds) {
   EXPECT_EQ(violation(at_q0, 0, 14), 0.0);
 }
 
-TEST(Constraints, JacobiansMatchCentralDifferences) {
+// The set's Jacobian against central differences of its values, and its
+// transposed product (the adjoint pass's) against the Jacobian.
+void expectJacobiansMatchCentralDifferences(const ConstraintSet& set) {
   auto provider = makeDynamicsProvider("analytic", test::arm());
-  const ConstraintSet set(allFamilies(*test::arm()).families(), 7);
   auto d = provider->createData();
+  set.addFrames(*d);
   std::mt19937 rng(3);
   const double h = 1e-6;
   for (int trial = 0; trial < 5; ++trial) {
@@ -103,7 +107,6 @@ TEST(Constraints, JacobiansMatchCentralDifferences) {
     Mat gx(set.dim(), 14);
     set.jacobian(*d, x, gx);
     EXPECT_LT(test::relativeError(gx, fd), 1e-7) << "trial " << trial;
-    // The transposed product the adjoint pass uses is the same Jacobian's.
     const Vec w = Vec::Random(set.dim());
     Vec lx = Vec::Ones(14);
     set.addJacobianTransposeTimes(*d, x, w, lx);
@@ -111,11 +114,50 @@ TEST(Constraints, JacobiansMatchCentralDifferences) {
   }
 }
 
+TEST(Constraints, JacobiansMatchCentralDifferences) {
+  expectJacobiansMatchCentralDifferences(
+      ConstraintSet(allFamilies(*test::arm()).families(), 7));
+}
+
+// Planes on two sites, each row reading its own plane's: one frame per site,
+// and the Jacobian, its products and the Gauss-Newton block as for one.
+TEST(Constraints, HalfSpacesOnTwoSitesReadAFrameEach) {
+  const ArmModel& arm = *test::arm();
+  const keys::Site ee{arm.eeSite(), ""}, elbow{mj_name2id(arm.mj(), mjOBJ_SITE, "elbow"), "elbow"};
+  const auto planes = std::make_shared<EeHalfSpaces>(
+      std::vector<HalfSpace>{{Eigen::Vector3d(0, 0, -1), -0.2, ee},
+                             {Eigen::Vector3d(0, 0, 1), 0.5, elbow},
+                             {Eigen::Vector3d(0.6, 0.8, 0), 0.5, ee}});
+  EXPECT_EQ(planes->sites().size(), 2u);
+  const ConstraintSet set({{"ee_half_spaces", planes}}, 7);
+  expectJacobiansMatchCentralDifferences(set);
+  auto provider = makeDynamicsProvider("analytic", test::arm());
+  auto d = provider->createData();
+  auto data = planes->createData();
+  planes->addFrames(*data, *d);
+  EXPECT_EQ(d->frameCount(), 2);
+  std::mt19937 rng(2);
+  const Vec x = test::randomState(rng, arm), u = Vec::Zero(0);
+  provider->kinematics(*d, x.head(7), true);
+  const VecRef xr = x, ur = u;
+  Mat rx(3, 14), ru(3, 7);
+  planes->calc(*data, {xr, ur, *d});
+  planes->jacobians(*data, {xr, ur, *d}, rx, ru);
+  EXPECT_NEAR(data->r[1], d->frame(1).pos.z() - 0.5, 1e-15);
+  CostDerivatives out(14, 7);
+  planes->addGaussNewton(*data, {xr, ur, *d}, 0.3, out);
+  EXPECT_LT((out.lxx - 0.3 * rx.transpose() * rx).norm(), 1e-12);
+  // The echo names the plane's site where it was given.
+  EXPECT_FALSE(planes->keys()["planes"][0].contains("site"));
+  EXPECT_EQ(planes->keys()["planes"][1]["site"], "elbow");
+}
+
 // Each family is a Residual like a cost term's: its products are its dense
 // Jacobian's (the set's adjoint product above, and the Gauss-Newton block).
 TEST(Constraints, EachFamilysProductsAreItsJacobians) {
   auto provider = makeDynamicsProvider("analytic", test::arm());
-  auto d = provider->createData();
+  // The half-spaces' site: its frame is computed below, before the families register it.
+  auto d = test::eeData(*provider);
   std::mt19937 rng(8);
   const Vec x = test::randomState(rng, *test::arm()), u = Vec::Zero(0);
   provider->kinematics(*d, x.head(7), true);
@@ -123,6 +165,7 @@ TEST(Constraints, EachFamilysProductsAreItsJacobians) {
   for (const ConstraintFamily& f : allFamilies(*test::arm()).families()) {
     const Residual& r = *f.residual;
     auto data = r.createData();
+    r.addFrames(*data, *d);
     Mat rx(r.size(), 14), ru(r.size(), 7);
     r.calc(*data, {xr, ur, *d});
     r.jacobians(*data, {xr, ur, *d}, rx, ru);

@@ -209,7 +209,7 @@ TEST(Ddp, FeedbackGainIsTheSensitivityOfTheSolutionWhereGaussNewtonIsExact) {
   Ocp ocp = test::paperOcp();
   ocp.calcDiff(std::vector<Vec>(ocp.horizon() + 1, ocp.initialState()),
                std::vector<Vec>(ocp.horizon(), Vec::Zero(ocp.nu())), false);
-  const Eigen::Vector3d reachable = ocp.node(ocp.horizon()).dyn->ee_pos;
+  const Eigen::Vector3d reachable = ocp.node(ocp.horizon()).dyn->frame(0).pos;
   for (int k = 0; k <= ocp.horizon(); ++k) test::setTarget(ocp, k, reachable);
   const nlohmann::json params = {{"reg_min", 1e-15}, {"reg_init", 1e-15}};
   Trajectory t = test::gravityGuess(ocp);

@@ -106,18 +106,20 @@ class OrientationResidual : public ::testing::TestWithParam<std::tuple<const cha
 
 TEST_P(OrientationResidual, JacobianAndProductsMatchFiniteDifferences) {
   const int nv = arm->nv();
-  auto dyn = provider->createData(), moved = provider->createData();
-  dyn->with_site_rotation = moved->with_site_rotation = true;
+  auto dyn = test::eeData(*provider, true), moved = test::eeData(*provider, true);
   const Vec x_ref = Vec::Zero(2 * nv), none;
-  const EeOrientation residual({*provider, x_ref, 0.04, none, none}, std::nullopt);
+  const EeOrientation residual({*provider, x_ref, 0.04, none, none}, {arm->eeSite(), ""},
+                               std::nullopt);
   auto data = residual.createData(), moved_data = residual.createData();
+  residual.addFrames(*data, *dyn);
+  residual.addFrames(*moved_data, *moved);
   std::mt19937 rng(24);
   std::uniform_real_distribution<double> angle(0.1, 2.5), unit(-1, 1);
   const double h = 1e-6;
   for (int trial = 0; trial < 10; ++trial) {
     const Vec x = test::randomState(rng, *arm), u = Vec::Zero(nv);
     provider->kinematics(*dyn, x.head(nv), true);
-    const Quaterniond reference(dyn->ee_rot * expSo3(angle(rng) * randomAxis(rng)));
+    const Quaterniond reference(dyn->frame(0).rot * expSo3(angle(rng) * randomAxis(rng)));
     static_cast<EeOrientation::Data&>(*data).setReference(reference);
     static_cast<EeOrientation::Data&>(*moved_data).setReference(reference);
     const VecRef xr = x, ur = u;

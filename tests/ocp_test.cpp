@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "problems/costs/ee_orientation.h"
+#include "problems/costs/terms.h"
 #include "support.h"
 
 namespace mpc {
@@ -308,18 +309,70 @@ Ocp withOrientation(double weight) {
 TEST(Ocp, TheOrientationTermIsOffByDefaultAndItsRotationComputedOnlyWhereItIsOn) {
   Ocp plain = test::paperOcp();
   EXPECT_FALSE(plain.term<EeOrientation>());
-  for (int k = 0; k <= plain.horizon(); ++k)
-    EXPECT_FALSE(plain.node(k).dyn->with_site_rotation) << "node " << k;
+  for (int k = 0; k <= plain.horizon(); ++k) {
+    ASSERT_EQ(plain.node(k).dyn->frameCount(), 1) << "node " << k;
+    EXPECT_FALSE(plain.node(k).dyn->frame(0).rotation) << "node " << k;
+  }
   Ocp ocp = withOrientation(1.5);
   const Term<EeOrientation> orientation = *ocp.term<EeOrientation>();
   for (int k = 0; k <= ocp.horizon(); ++k) {
     EXPECT_EQ(ocp.weight(orientation, k), 1.5);
     if (k != 2) ocp.setWeight(orientation, k, 0);
   }
-  for (int k = 0; k <= ocp.horizon(); ++k)
-    EXPECT_EQ(ocp.node(k).dyn->with_site_rotation, k == 2) << "node " << k;
+  // The tracking and the orientation term read one frame, the ee site's.
+  for (int k = 0; k <= ocp.horizon(); ++k) {
+    ASSERT_EQ(ocp.node(k).dyn->frameCount(), 1) << "node " << k;
+    EXPECT_EQ(ocp.node(k).dyn->frame(0).rotation, k == 2) << "node " << k;
+  }
   ocp.setWeight(orientation, 2, 0);
-  EXPECT_FALSE(ocp.node(2).dyn->with_site_rotation);
+  EXPECT_FALSE(ocp.node(2).dyn->frame(0).rotation);
+}
+
+// Terms on two sites, the elbow's and the ee site's: a node holds a frame
+// per site (the ee site's, with its rotation, shared by two terms), and the
+// adjoint gradients match finite differences with the elbow's term in the
+// cost and alone (the others switched off, the rotation with them).
+TEST(Ocp, TermsOnTwoSitesShareAFramePerSiteAndTheirGradientsMatchFiniteDifferences) {
+  const auto dynamics = analytic();
+  OcpSettings s;
+  s.horizon = 10;
+  s.dt_s = 0.02;
+  s.x_ref = Vec::Zero(14);
+  s.x_ref.head(7) = paperInitialConfiguration();
+  const Vec state_w = paperStateWeights(), none;
+  const nlohmann::json entries = {
+      {{"type", "ee_position"}, {"name", "elbow"}, {"site", "elbow"}, {"weight", 30}},
+      {{"type", "state_reg"}, {"weight", 0.01}},
+      {{"type", "ee_position"}, {"name", "hand"}, {"weight", 10}},
+      {{"type", "ee_orientation"}, {"weight", 2}}};
+  for (size_t i = 0; i < entries.size(); ++i) {
+    Params entry(entries[i], "ocp.costs[" + std::to_string(i) + "]");
+    s.costs.push_back(parseTerm(entry, {*dynamics, s.x_ref, s.dt_s, state_w, none}));
+  }
+  Ocp ocp(dynamics, s);
+  const int elbow = mj_name2id(test::arm()->mj(), mjOBJ_SITE, "elbow");
+  for (int k = 0; k <= ocp.horizon(); ++k) {
+    const DynamicsData& d = *ocp.node(k).dyn;
+    ASSERT_EQ(d.frameCount(), 2) << "node " << k;
+    EXPECT_EQ(d.frame(0).site, elbow);
+    EXPECT_FALSE(d.frame(0).rotation);
+    EXPECT_EQ(d.frame(1).site, test::arm()->eeSite());
+    EXPECT_TRUE(d.frame(1).rotation);
+  }
+  // The task's targets go to the list's first ee_position term, the elbow's.
+  const Term<EePosition> hand{{*ocp.term("hand")}};
+  for (int k = 0; k <= ocp.horizon(); ++k) {
+    test::setTarget(ocp, k, Eigen::Vector3d(0.3, 0.1, 0.6));
+    ocp.termData(hand, k).target = test::circleTarget(2.0 + k * 0.02);
+  }
+  Trajectory t = test::gravityGuess(ocp);
+  std::mt19937 rng(4);
+  for (Vec& u : t.us) u += 0.1 * test::randomTorque(rng, *test::arm());
+  expectAdjointGradientsMatchFiniteDifferences(ocp, t.us, "analytic", "the whole list");
+  for (const char* other : {"state_reg", "hand", "ee_orientation"})
+    for (int k = 0; k <= ocp.horizon(); ++k) ocp.setWeight(*ocp.term(other), k, 0);
+  EXPECT_FALSE(ocp.node(0).dyn->frame(1).rotation);
+  expectAdjointGradientsMatchFiniteDifferences(ocp, t.us, "analytic", "the elbow's term alone");
 }
 
 // The default reference is the site's orientation at x_ref, so the term is

@@ -60,6 +60,14 @@ inline Ocp paperOcp(const std::string& provider = "analytic", int horizon = 5,
   return ocp;
 }
 
+// A provider's data with one frame, index 0: the model's ee site's.
+inline std::unique_ptr<DynamicsData> eeData(const DynamicsProvider& provider,
+                                            bool rotation = false) {
+  auto d = provider.createData();
+  d->addFrame(provider.model().eeSite(), rotation);
+  return d;
+}
+
 inline Trajectory gravityGuess(Ocp& ocp) {
   return Trajectory::constant(ocp, ocp.gravity(ocp.initialState().head(ocp.nu())));
 }

@@ -28,8 +28,9 @@ void expectDerivativesMatch(const TermType& type, const std::string& model) {
   const auto residual = type.make(keys, {*provider, x_ref, 0.04, state_w, none});
   const std::string what = std::string(type.name) + " on " + model;
   auto dyn = provider->createData(), moved = provider->createData();
-  dyn->with_site_rotation = moved->with_site_rotation = residual->needs() & kNeedsSiteRotation;
   auto data = residual->createData(), moved_data = residual->createData();
+  residual->addFrames(*data, *dyn);
+  residual->addFrames(*moved_data, *moved);
   const int m = residual->size();
   const double h = 1e-6, c = 0.7;
   for (int trial = 0; trial < 5; ++trial) {
@@ -161,6 +162,21 @@ TEST(Terms, AJointVelocityTermIsScoredUnderItsName) {
                         "torque_reg_cost,solve_time_us"),
             std::string::npos)
       << header;
+}
+
+// A term's site is one of the model's, by name (the circle's model has one,
+// "ee"); the metrics echo it only when given.
+TEST(Terms, AnUnknownSiteIsAnErrorNamingTheKeyAndTheModelsSites) {
+  const std::string model = std::string(MPC_SOURCE_DIR) + "/problems/models/iiwa14_authors.xml";
+  const nlohmann::json state = {{"type", "state_reg"}};
+  EXPECT_EQ(error(circleWithList({state, {{"type", "ee_position"}, {"site", "foo"}}})),
+            "ocp.costs[1].site: no site named 'foo' in model " + model + " (sites: ee)");
+  EXPECT_EQ(error(circleWithList({state, {{"type", "ee_orientation"}, {"site", "elbow"}}})),
+            "ocp.costs[1].site: no site named 'elbow' in model " + model + " (sites: ee)");
+  const Config c = parse(circleWithList(
+      {state, {{"type", "ee_position"}, {"site", "ee"}}, {{"type", "ee_orientation"}}}));
+  EXPECT_EQ(toJson(c.ocp.costs[1]).value("site", ""), "ee");
+  EXPECT_FALSE(toJson(c.ocp.costs[2]).contains("site"));
 }
 
 TEST(Terms, BadListsNameTheEntryAndTheKey) {

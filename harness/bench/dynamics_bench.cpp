@@ -66,6 +66,8 @@ void perNode(benchmark::State& state, const std::string& provider_name, Work wor
     return;
   }
   auto data = provider->createData();
+  // The frame an OCP node of the paper's cost has.
+  data->addFrame(nodes().arm->eeSite(), false);
   const Node& n = nodes().node[0];
   const double dt = 0.01;
   Vec out_x(n.x.size()), out_u(n.u.size());

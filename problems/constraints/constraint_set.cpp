@@ -15,7 +15,8 @@ const Registry<ConstraintType>& constraintTypes() {
         parseJointPosition, nullptr},
        {"joint_velocity", "|v_i| <= limit_rad_s[i] (KUKA's iiwa 14 limits by default)",
         parseJointVelocity, nullptr},
-       {"ee_half_spaces", "n_j . p_ee(q) <= offset_m for each plane {normal, offset_m}",
+       {"ee_half_spaces",
+        "n_j . p_s(q) <= offset_m for each plane {normal, offset_m, site: s (default ee_site)}",
         parseHalfSpaces, parseHalfSpaces}});
   return registry;
 }
@@ -26,7 +27,7 @@ std::shared_ptr<const Residual> parseFamilyKey(const ConstraintType& type, Param
     const std::string key = constraints.keyPath(type.name);
     const nlohmann::json& items = constraints.raw(type.name);
     if (items.is_null() || (items.is_array() && items.empty())) return nullptr;
-    return type.parse_items(items, key);
+    return type.parse_items(items, key, arm);
   }
   Params entry = constraints.object(type.name);
   const bool enabled = entry.boolean("enabled", false);
@@ -79,6 +80,10 @@ ConstraintSet::ConstraintSet(const std::vector<ConstraintFamily>& families, int 
     families_.push_back({f.name, f.residual, dim_, std::move(scratch)});
     dim_ += rows;
   }
+}
+
+void ConstraintSet::addFrames(DynamicsData& d) const {
+  for (const Family& f : families_) f.residual->addFrames(*f.scratch->data, d);
 }
 
 // The families need no u (dg/du = 0): an empty one, as at the terminal node.

@@ -42,7 +42,7 @@ struct ConstraintType {
   std::shared_ptr<const Residual> (*parse)(Params& entry, const ArmModel& arm, bool enabled);
   // The older spelling's bare items at key, for a family that has one; null otherwise.
   std::shared_ptr<const Residual> (*parse_items)(const nlohmann::json& items,
-                                                 const std::string& key);
+                                                 const std::string& key, const ArmModel& arm);
 };
 
 // The families in their rows' order. A new family is its residual's file
@@ -83,12 +83,16 @@ class ConstraintSet {
   bool empty() const { return dim_ == 0; }
   const std::vector<Family>& families() const { return families_; }
 
-  // g(x) into g (dim() entries); d holds ee_pos at x's q.
+  // Registers the families' sites as frames of d, where the calls below
+  // evaluate them. Their scratch records the indices, so every d they are
+  // evaluated on registers the same frames in the same order first.
+  void addFrames(DynamicsData& d) const;
+  // g(x) into g (dim() entries); d holds its frames' pos at x's q.
   void calc(const DynamicsData& d, const VecRef& x, VecOut g) const;
-  // lx += (dg/dx)^T w (w: dim() entries); d holds ee_jac at x's q.
+  // lx += (dg/dx)^T w (w: dim() entries); d holds its frames' jac at x's q.
   void addJacobianTransposeTimes(const DynamicsData& d, const VecRef& x, const VecRef& w,
                                  VecOut lx) const;
-  // dg/dx into gx (dim() x nx); d holds ee_jac at x's q.
+  // dg/dx into gx (dim() x nx); d holds its frames' jac at x's q.
   void jacobian(const DynamicsData& d, const VecRef& x, MatOut gx) const;
 
  private:

@@ -25,12 +25,6 @@ std::vector<CostData> CostSum::createData(bool terminal) const {
   return d;
 }
 
-bool CostSum::needs(const std::vector<CostData>& d, unsigned what) const {
-  for (int i = 0; i < size(); ++i)
-    if (d[i].weight > 0 && (costs_[i].residual().needs() & what)) return true;
-  return false;
-}
-
 // A term whose weight is 0 at the node is skipped, so it reads nothing there
 // (no orientation is computed while its term is off, no NaN of it enters).
 double CostSum::value(std::vector<CostData>& d, const NodePoint& p, TermValues* terms) const {
@@ -49,8 +43,7 @@ void CostSum::addGradient(std::vector<CostData>& d, const NodePoint& p, double s
                           CostDerivatives& out, TermSet which) const {
   for (int i = 0; i < size(); ++i) {
     if (d[i].weight == 0) continue;
-    const bool site_jacobians =
-        costs_[i].residual().needs() & (kNeedsSitePosition | kNeedsSiteRotation);
+    const bool site_jacobians = !costs_[i].residual().sites().empty();
     if ((which == TermSet::WithoutSiteJacobians && site_jacobians) ||
         (which == TermSet::SiteJacobiansOnly && !site_jacobians))
       continue;

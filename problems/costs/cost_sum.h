@@ -27,7 +27,7 @@ struct TermValues {
 };
 
 // Which terms a gradient pass takes: the adjoint gradient adds the terms that
-// read the site's Jacobians after the provider's vjp (which leaves them), the
+// read frames' Jacobians after the provider's vjp (which leaves them), the
 // others (the gravity channel among them) before it.
 enum class TermSet { All, WithoutSiteJacobians, SiteJacobiansOnly };
 
@@ -43,8 +43,6 @@ class CostSum {
   int index(std::string_view name) const;
 
   std::vector<CostData> createData(bool terminal) const;
-  // Whether the terms on (weight > 0) at a node need this of DynamicsData.
-  bool needs(const std::vector<CostData>& d, unsigned what) const;
 
   // sum of w/2 |r|^2 at p, each term's value into terms when given.
   double value(std::vector<CostData>& d, const NodePoint& p, TermValues* terms) const;

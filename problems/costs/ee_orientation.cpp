@@ -37,7 +37,8 @@ Matrix3d skew(const Vector3d& v) {
 }  // namespace
 
 void EeOrientation::orientationJacobian(Data& d, const NodePoint& p) {
-  d.jac_.noalias() = (d.jr_inv_ * p.dyn.ee_rot.transpose()) * p.dyn.ee_ang_jac;
+  const Frame& f = p.dyn.frame(d.frames[0]);
+  d.jac_.noalias() = (d.jr_inv_ * f.rot.transpose()) * f.ang_jac;
 }
 
 Vector3d rotationLog(const Matrix3d& rotation) {
@@ -62,9 +63,12 @@ Matrix3d rightJacobianInverse(const Vector3d& r) {
   return Matrix3d::Identity() + 0.5 * k + coefficient * (k * k);
 }
 
-EeOrientation::EeOrientation(const TermContext& context,
+EeOrientation::EeOrientation(const TermContext& context, keys::Site site,
                              std::optional<Eigen::Quaterniond> reference)
-    : Residual(3, kNeedsSiteRotation), nv_(context.dynamics.nv()), given_(reference) {
+    : Residual(3, 0, {{site.id, true}}),
+      nv_(context.dynamics.nv()),
+      site_(std::move(site.given)),
+      given_(reference) {
   if (reference) {
     const double norm = reference->norm();
     if (!(std::isfinite(norm) && norm > 0))
@@ -72,9 +76,9 @@ EeOrientation::EeOrientation(const TermContext& context,
     start_ = reference->normalized();
   } else {
     const auto d = context.dynamics.createData();
-    d->with_site_rotation = true;
+    const int frame = d->addFrame(site.id, true);
     context.dynamics.kinematics(*d, context.x_ref.head(nv_), false);
-    start_ = Eigen::Quaterniond(d->ee_rot);
+    start_ = Eigen::Quaterniond(d->frame(frame).rot);
   }
 }
 
@@ -88,13 +92,18 @@ std::unique_ptr<ResidualData> EeOrientation::createData() const {
 }
 
 nlohmann::json EeOrientation::keys() const {
+  nlohmann::json j = nlohmann::json::object();
+  // Left out when not given: it follows ee_site then.
+  if (!site_.empty()) j["site"] = site_;
   // Left out when derived: a config may not spell a default as null.
-  if (!given_) return nlohmann::json::object();
-  return {{"reference", {given_->w(), given_->x(), given_->y(), given_->z()}}};
+  if (given_) j["reference"] = {given_->w(), given_->x(), given_->y(), given_->z()};
+  return j;
 }
 
 std::shared_ptr<const Residual> makeEeOrientation(Params& keys, const TermContext& context) {
-  return std::make_shared<EeOrientation>(context, keys::unitQuaternion(keys, "reference"));
+  keys::Site site = keys::site(keys, "site", context.dynamics.model());
+  return std::make_shared<EeOrientation>(context, std::move(site),
+                                         keys::unitQuaternion(keys, "reference"));
 }
 
 void EeOrientation::calc(ResidualData& data, const NodePoint& p) const {
@@ -102,7 +111,7 @@ void EeOrientation::calc(ResidualData& data, const NodePoint& p) const {
   // Through a fixed-size map: GCC 12 misreads a Vector3d assigned to a
   // dynamic vector as an AVX read past its end (-Warray-bounds).
   Eigen::Map<Vector3d> r(d.r.data());
-  r = rotationLog(d.reference_t_ * p.dyn.ee_rot);
+  r = rotationLog(d.reference_t_ * p.dyn.frame(d.frames[0]).rot);
   d.jr_inv_ = rightJacobianInverse(r);
 }
 
@@ -118,8 +127,9 @@ void EeOrientation::jacobians(ResidualData& data, const NodePoint& p, Mat& rx, M
 void EeOrientation::addVjp(ResidualData& data, const NodePoint& p, double c, const VecRef& g,
                            CostDerivatives& out) const {
   auto& d = static_cast<Data&>(data);
-  const Vector3d world = p.dyn.ee_rot * (d.jr_inv_.transpose() * Vector3d(g));
-  out.lx.head(nv_).noalias() += c * p.dyn.ee_ang_jac.transpose() * world;
+  const Frame& f = p.dyn.frame(d.frames[0]);
+  const Vector3d world = f.rot * (d.jr_inv_.transpose() * Vector3d(g));
+  out.lx.head(nv_).noalias() += c * f.ang_jac.transpose() * world;
 }
 
 void EeOrientation::addGaussNewton(ResidualData& data, const NodePoint& p, double c,

@@ -2,7 +2,7 @@
 // the site's rotation (world from site) and R_k the node's reference, with
 // the rotation vector's angle |r| in [0, pi]. Its Jacobian is
 //   dr/dq = J_r^{-1}(r) R^T J_w,
-// J_w the site's world-frame angular Jacobian (DynamicsData::ee_ang_jac), so
+// J_w the site's world-frame angular Jacobian (its Frame's ang_jac), so
 // R^T J_w its body-frame one, and J_r the right Jacobian of SO(3).
 //
 // At |r| = pi the two rotations are half a turn apart and two geodesics of
@@ -16,8 +16,9 @@
 
 #include <optional>
 
-#include "problems/residual.h"
+#include "problems/keys.h"
 #include "problems/params.h"
+#include "problems/residual.h"
 
 namespace mpc {
 
@@ -43,10 +44,11 @@ class EeOrientation : public Residual {
     Matrix3X jac_;                 // dr/dq, for the Gauss-Newton Hessian
   };
 
-  // Every node starts at reference (normalised; unset: the site's
-  // orientation at context.x_ref's configuration). Throws
+  // R(q) is site's; every node starts at reference (normalised; unset: the
+  // site's orientation at context.x_ref's configuration). Throws
   // std::invalid_argument on a zero or non-finite reference.
-  EeOrientation(const TermContext& context, std::optional<Eigen::Quaterniond> reference);
+  EeOrientation(const TermContext& context, keys::Site site,
+                std::optional<Eigen::Quaterniond> reference);
   std::unique_ptr<ResidualData> createData() const override;
   nlohmann::json keys() const override;
 
@@ -62,12 +64,14 @@ class EeOrientation : public Residual {
   static void orientationJacobian(Data& d, const NodePoint& p);
 
   int nv_;
+  std::string site_;                         // as the entry gave it
   std::optional<Eigen::Quaterniond> given_;  // as the entry gave it (the metrics echo it)
   Eigen::Quaterniond start_;                 // every node's reference to begin with
 };
 
-// An ocp.costs entry's key: reference, [w, x, y, z] of norm 1 within 1e-6
-// (default: the site's orientation at x_ref).
+// An ocp.costs entry's keys: site (default the config's ee_site) and
+// reference, [w, x, y, z] of norm 1 within 1e-6 (default: the site's
+// orientation at x_ref).
 std::shared_ptr<const Residual> makeEeOrientation(Params& keys, const TermContext& context);
 
 }  // namespace mpc

@@ -1,12 +1,14 @@
-// The end-effector position residual r = p_ee(q) - p_k, p_k the node's target
-// (the task's tracking term: the task drives the list's first term of this
-// type). Its entry's keys: reaching_weight and reaching_terminal_weight, the
+// The end-effector position residual r = p_s(q) - p_k, p_s a site's position
+// and p_k the node's target (the task's tracking term: the task drives the
+// list's first term of this type). Its entry's keys: site (default the
+// config's ee_site), reaching_weight and reaching_terminal_weight, the
 // weights of the authors' reaching phase (before the task's start; the
 // entry's weight and terminal_weight hold from the start).
 #pragma once
 
-#include "problems/residual.h"
+#include "problems/keys.h"
 #include "problems/params.h"
+#include "problems/residual.h"
 
 namespace mpc {
 
@@ -18,7 +20,7 @@ class EePosition : public Residual {
   };
 
   // Throws std::invalid_argument on a negative or non-finite weight.
-  EePosition(double reaching_weight, double reaching_terminal_weight);
+  EePosition(keys::Site site, double reaching_weight, double reaching_terminal_weight);
   std::unique_ptr<ResidualData> createData() const override;
   nlohmann::json keys() const override;
   // The reaching phase's weight of a running or the terminal node.
@@ -32,10 +34,12 @@ class EePosition : public Residual {
                       CostDerivatives& out) const override;
 
  private:
+  std::string site_;  // as the entry gave it
   double reaching_, reaching_terminal_;
 };
 
-// An ocp.costs entry's keys: reaching_weight (default 1), reaching_terminal_weight (default 10 dt).
+// An ocp.costs entry's keys: site (default the config's ee_site), reaching_weight
+// (default 1), reaching_terminal_weight (default 10 dt).
 std::shared_ptr<const Residual> makeEePosition(Params& keys, const TermContext& context);
 
 }  // namespace mpc

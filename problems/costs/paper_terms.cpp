@@ -7,6 +7,7 @@
 #include "problems/costs/ee_position.h"
 #include "problems/costs/state_regularisation.h"
 #include "problems/costs/torque_regularisation.h"
+#include "problems/keys.h"
 
 namespace mpc {
 
@@ -22,20 +23,21 @@ std::vector<Cost> paperTerms(const CostWeights& w, const TermContext& context) {
   if (state_w.size() != 2 * nv) throw std::invalid_argument("ocp.weights.state_w needs nx entries");
   if (torque_w.size() != nv) throw std::invalid_argument("ocp.weights.torque_w needs nu entries");
   const double reaching_terminal = w.ee_reaching_terminal.value_or(10 * dt);
+  const keys::Site ee{context.dynamics.model().eeSite(), ""};
 
   std::vector<Cost> terms;
   terms.emplace_back("state_reg", "state_reg",
                      std::make_shared<StateRegularisation>(state_w, context.x_ref), w.state_reg,
                      w.state_reg_terminal.value_or(w.state_reg * dt));
   terms.emplace_back("ee_position", "ee_tracking",
-                     std::make_shared<EePosition>(w.ee_reaching, reaching_terminal), w.ee_tracking,
-                     w.ee_tracking_terminal);
+                     std::make_shared<EePosition>(ee, w.ee_reaching, reaching_terminal),
+                     w.ee_tracking, w.ee_tracking_terminal);
   terms.emplace_back("torque_reg", "torque_reg", std::make_shared<TorqueRegularisation>(torque_w),
                      w.torque_reg, 0.0);
   checkWeight(w.ee_orientation, "ocp.weights.ee_orientation");
   if (w.ee_orientation > 0)
     terms.emplace_back("ee_orientation", "ee_orientation",
-                       std::make_shared<EeOrientation>(context, w.ee_orientation_ref),
+                       std::make_shared<EeOrientation>(context, ee, w.ee_orientation_ref),
                        w.ee_orientation, w.ee_orientation);
   return terms;
 }

@@ -19,13 +19,14 @@ const Registry<TermType>& termTypes() {
       "cost term type",
       {{"state_reg", "state_reg", "r = s .* (x - x_ref); state_w: s (nx)", makeStateRegularisation},
        {"ee_position", "ee_tracking",
-        "r = p_ee(q) - p_k, p_k the task's target; reaching_weight, reaching_terminal_weight: "
-        "the weights before the task's start",
+        "r = p_s(q) - p_k, p_k the task's target; site: s (default ee_site); reaching_weight, "
+        "reaching_terminal_weight: the weights before the task's start",
         makeEePosition},
        {"torque_reg", "torque_reg", "r = t .* (u - g(q)), running nodes only; torque_w: t (nu)",
         makeTorqueRegularisation},
        {"ee_orientation", "ee_orientation",
-        "r = log(R_k^T R_ee(q)) in so(3); reference: R_k, [w, x, y, z] (default: at x_ref)",
+        "r = log(R_k^T R_s(q)) in so(3); site: s (default ee_site); reference: R_k, "
+        "[w, x, y, z] (default: at x_ref)",
         makeEeOrientation},
        {"joint_velocity", "joint_velocity", "r = s .* v; velocity_w: s (nv)", makeJointVelocity}});
   return registry;

@@ -5,8 +5,10 @@
      link7 at (0, 0, 0.04) as in the authors' URDF (iiwa14_authors.xml). The
      site "tool_tip", 0.045 m beyond the flange (0.09 m from link7's origin),
      is the point this suite tracked before: load with ee_site = "tool_tip"
-     for that variant. No armature or damping: the reference gives none, and
-     the paper's OCP is free-space rigid-body dynamics. -->
+     for that variant. The site "elbow" is on joint 4's axis, at link4's
+     origin, for terms on a second point of the arm. No armature or damping:
+     the reference gives none, and the paper's OCP is free-space rigid-body
+     dynamics. -->
 <mujoco model="iiwa14">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.001" integrator="Euler" gravity="0 0 -9.81"/>
@@ -40,6 +42,7 @@
               <inertial pos="0 0.067 0.034" mass="3.5" diaginertia="0.017 0.0164 0.006"/>
               <joint name="joint4" range="-2.0944 2.0944"/>
               <geom size="0.06" fromto="0 0 0 0 0.1845 0"/>
+              <site name="elbow" pos="0 0 0" size="0.01"/>
               <body name="link5" pos="0 0.1845 0" quat="0 0 1 1">
                 <inertial pos="0.0001 0.021 0.076" mass="3.5" diaginertia="0.01 0.0087 0.00449"/>
                 <joint name="joint5" range="-2.96706 2.96706"/>
