@@ -452,6 +452,18 @@ void parseConstraints(Params& p, Config& c) {
   k.finish();
 }
 
+// The closed loop evaluates the constraints at the plant's sites of the same names.
+void checkPlantSites(const Config& c) {
+  const mjModel *ocp = c.arm->mj(), *plant = c.plant_arm->mj();
+  for (const ConstraintFamily& f : c.ocp.constraints)
+    for (const SiteRequest& s : f.residual->sites()) {
+      const std::string name = mj_id2name(ocp, mjOBJ_SITE, s.site);
+      if (mj_name2id(plant, mjOBJ_SITE, name.c_str()) < 0)
+        fail("plant.model", c.plant.model + " has no site named '" + name +
+                                "', which constraints." + f.name + " reads");
+    }
+}
+
 // The constraints' echo: the object spelling, every type with `enabled`.
 nlohmann::json constraintsJson(const Config& c) {
   nlohmann::json j = toJson(c.ocp.constraints);
@@ -714,7 +726,9 @@ FieldTable<Config> configTable(const std::string& base_dir) {
   t.custom({"ee_site", "ee", "a site of `model`", "",
             "the model's site the OCP tracks and the metrics score: `\"ee\"` is the authors' "
             "contact point, link7 + (0, 0, 0.04); `iiwa14.xml` also has `\"tool_tip\"` at (0, 0, "
-            "0.09), the point this suite tracked before it followed the authors",
+            "0.09), the point this suite tracked before it followed the authors. It is the default "
+            "`site` of the `ee_position` and `ee_orientation` terms and of the `ee_half_spaces` "
+            "planes",
             ""},
            [](Params& p, Config& c) {
              c.ee_site = p.string("ee_site", "ee");
@@ -754,7 +768,10 @@ FieldTable<Config> configTable(const std::string& base_dir) {
                      "the OCP's constraints, a list of entries `{\"type\": ..., <the type's "
                      "keys>}`, each type at most once and in any order (rows follow the "
                      "registry's order): \"Constraint entries\" below"),
-           parseConstraints,
+           [](Params& p, Config& c) {
+             parseConstraints(p, c);
+             checkPlantSites(c);
+           },
            [](const Config& c, nlohmann::json& j) { j["constraints"] = constraintsJson(c); });
   t.section("task", taskTable(base_dir), checkTaskWindow);
   t.section("disturbance", disturbanceTable(), checkPushes);
