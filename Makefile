@@ -16,7 +16,7 @@ PYTHON := /usr/bin/python3
 # checkout, so a clone elsewhere reuses the cache.
 export CCACHE_BASEDIR := $(CURDIR)
 
-.PHONY: deps build test test-asan test-slurm fuzz bench reproduce robustness frontier soak gate gate-update clean
+.PHONY: deps build test test-asan test-slurm fuzz bench reproduce robustness frontier soak gate gate-update readme-tables clean
 
 deps:
 	@missing=$$(for p in $(DEB_PACKAGES); do \
@@ -103,6 +103,11 @@ fuzz: deps
 	$(PYTHON) tests/fuzz/file_fuzz.py --seconds $(FUZZ_S) --artifacts $(FUZZ_BUILD)/artifacts \
 	  || failed="$$failed file_fuzz"; \
 	if [ -n "$$failed" ]; then echo "make fuzz: crashes in:$$failed" >&2; exit 1; fi
+
+# configs/README.md's generated tables (config keys, solver parameters) from
+# this build's tables; the unit tests fail until they match.
+readme-tables: build
+	$(PYTHON) harness/orchestration readme --mpcbench $(BUILD)/mpcbench
 
 gate: build
 	$(PYTHON) harness/orchestration gate --mpcbench $(BUILD)/mpcbench

@@ -16,8 +16,8 @@ TEST(ConfigTable, ConfigsReadmeHoldsTheGeneratedKeyTable) {
   const std::string readme = test::betweenMarkers(test::configsReadme(), "config-keys");
   ASSERT_FALSE(readme.empty()) << "configs/README.md lacks its config-keys markers";
   EXPECT_EQ(readme, configKeyTable())
-      << "configs/README.md's key table differs from the config's tables: paste "
-         "`mpcbench list --config-markdown` between the markers";
+      << "configs/README.md's key table differs from the config's tables: run "
+         "`make readme-tables`";
 }
 
 // Key paths as the docs write them: a list's entries as key[i], and nothing

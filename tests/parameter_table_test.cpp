@@ -15,7 +15,7 @@ TEST(ParameterTable, ConfigsReadmeIsTheGeneratedTable) {
   ASSERT_FALSE(readme.empty()) << "configs/README.md lacks its solver-params markers";
   EXPECT_EQ(readme, solverParameterTable())
       << "configs/README.md's solver parameters differ from the solvers' field tables: "
-         "paste `mpcbench list --params-markdown` between the markers";
+         "run `make readme-tables`";
 }
 
 TEST(ParameterTable, MarkersFindTheirTextOnly) {

@@ -134,6 +134,27 @@ class NamesComeFromMpcbench(unittest.TestCase):
         self.assertEqual(len(results.with_role(self.listing["solvers"], "reference")), 1)
         self.assertTrue(results.with_role(self.listing["solvers"], "handles_constraints"))
 
+    def test_the_readme_tables_check_passes_here_and_fails_on_a_stale_copy(self):
+        """harness/orchestration readme: the committed README holds mpcbench's tables; a copy
+        with a changed default is stale until written, and then equals the committed one."""
+        readme = os.path.join(ROOT, "configs", "README.md")
+        command = [sys.executable, ORCHESTRATION, "readme", "--mpcbench", os.environ["MPCBENCH"]]
+        self.assertEqual(subprocess.run(command + ["--check", readme]).returncode, 0)
+        with tempfile.TemporaryDirectory() as d:
+            copy = os.path.join(d, "README.md")
+            with open(readme) as f:
+                text = f.read()
+            stale = text.replace("| `plant.seed` | `0` |", "| `plant.seed` | `1` |")
+            self.assertNotEqual(stale, text)
+            with open(copy, "w") as f:
+                f.write(stale)
+            check = subprocess.run(command + ["--check", copy], capture_output=True, text=True)
+            self.assertEqual(check.returncode, 1)
+            self.assertIn("the config-keys block differs", check.stderr)
+            self.assertEqual(subprocess.run(command + [copy], capture_output=True).returncode, 0)
+            with open(copy) as f:
+                self.assertEqual(f.read(), text)
+
     # A figure of one constraint family reads that family's own fields (a plane's normal,
     # a joint's limits) and so names it; no file keeps a list of them.
     FAMILY_FIGURES = {"constraints.py": {"torque"},

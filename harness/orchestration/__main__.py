@@ -1,12 +1,12 @@
 """The package's one entry point: python3 harness/orchestration COMMAND ARGS... (from any
 directory), or python3 -m harness.orchestration COMMAND ARGS... (from the repository root).
 
-COMMAND is sweep, tune, gate, bench_compare or jobs; each prints its own --help."""
+COMMAND is sweep, tune, gate, bench_compare, jobs or readme; each prints its own --help."""
 import importlib
 import os
 import sys
 
-COMMANDS = ("sweep", "tune", "gate", "bench_compare", "jobs")
+COMMANDS = ("sweep", "tune", "gate", "bench_compare", "jobs", "readme")
 
 
 def main():
