@@ -14,16 +14,16 @@
 
 namespace mpc {
 
-class Ocp;
+class OcpData;
 
 class ObjectiveExtension {
  public:
-  // Makes the rolled-out states xs the iterate (the nodes' data as the
-  // rollout left them) and returns sum_k P_k there.
-  virtual double evaluate(const Ocp& ocp, const std::vector<Vec>& xs) = 0;
+  // Makes the rolled-out states xs the iterate (data's nodes as the rollout
+  // into it left them) and returns sum_k P_k there.
+  virtual double evaluate(const OcpData& data, const std::vector<Vec>& xs) = 0;
   // lx += dP_k/dx at the iterate's x_k (k = 1..N; d holds its frames' pos and
   // jac at x's q).
-  virtual void addStateGradient(int k, const DynamicsData& d, const VecRef& x, Vec& lx) const = 0;
+  virtual void addStateGradient(int k, const DynamicsData& d, const VecRef& x, Vec& lx) = 0;
   // lx as addStateGradient and lxx += P_k's Gauss-Newton Hessian there.
   virtual void addGaussNewton(int k, const DynamicsData& d, const VecRef& x, Vec& lx,
                               Mat& lxx) = 0;

@@ -51,9 +51,16 @@ struct SiteRequest {
   bool rotation;
 };
 
-// Per-node scratch and per-node parameters (a target) of one residual. A
-// residual with per-node parameters derives its own Data from this and
-// declares it as `Data`, which Ocp::termData hands out typed.
+// One node's parameters of one residual (a target): part of the OCP's
+// definition, which the task sets between solves and every solver's data
+// reads. A residual with per-node parameters derives its own from this,
+// declares them as `Params` and makes them in createParams; Ocp::termParams
+// hands them out typed.
+struct ResidualParams {
+  virtual ~ResidualParams() = default;
+};
+
+// One node's scratch of one residual, in a solver's data (OcpData).
 struct ResidualData {
   explicit ResidualData(int size) : r(Vec::Zero(size)) {}
   virtual ~ResidualData() = default;
@@ -61,6 +68,9 @@ struct ResidualData {
   // The DynamicsData frame of each of the residual's sites(), in their order
   // (Residual::addFrames).
   std::vector<int> frames;
+  // The node's parameters in the model the data evaluates (null for a
+  // residual without; Residual::createParams).
+  const ResidualParams* params = nullptr;
 };
 
 // What a residual's factory may read besides its config entry: the model (the
@@ -86,12 +96,15 @@ class Residual {
   int size() const { return size_; }
   unsigned needs() const { return needs_; }
   const std::vector<SiteRequest>& sites() const { return sites_; }
-  // Registers sites() as frames of dyn, where d is evaluated, and records
-  // their indices in d.frames.
-  void addFrames(ResidualData& d, DynamicsData& dyn) const {
-    d.frames.clear();
-    for (const SiteRequest& s : sites_) d.frames.push_back(dyn.addFrame(s.site, s.rotation));
+  // Registers sites() as frames of dyn and returns their indices there, in
+  // the order of sites() (what ResidualData::frames holds).
+  std::vector<int> addFrames(DynamicsData& dyn) const {
+    std::vector<int> frames;
+    for (const SiteRequest& s : sites_) frames.push_back(dyn.addFrame(s.site, s.rotation));
+    return frames;
   }
+  // One node's parameters, null for a residual without.
+  virtual std::unique_ptr<ResidualParams> createParams() const { return nullptr; }
   virtual std::unique_ptr<ResidualData> createData() const {
     return std::make_unique<ResidualData>(size_);
   }

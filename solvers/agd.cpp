@@ -37,12 +37,13 @@ void AgdSolver::reset() {
   v_.clear();
 }
 
-const SolveResult& AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
+const SolveResult& AgdSolver::solve(const Ocp& ocp, Trajectory& t, const Budget& budget) {
   return solve(ocp, t, budget, nullptr);
 }
 
-const SolveResult& AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget,
+const SolveResult& AgdSolver::solve(const Ocp& ocp, Trajectory& t, const Budget& budget,
                                     ObjectiveExtension* extension) {
+  OcpData& data = dataFor(ocp);
   SolveResult& result = result_;
   BudgetTracker tracker(budget, result);
   if (s_.reset_moments || static_cast<int>(m_.size()) != ocp.horizon()) reset();
@@ -55,10 +56,10 @@ const SolveResult& AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
 
   // The constraint values count as part of the rollout.
   const auto rollout = [&] {
-    const double cost = timedRollout(ocp, t.us, t.xs, result.times);
+    const double cost = timedRollout(ocp, data, t.us, t.xs, result.times);
     if (extension && std::isfinite(cost)) {
       Stopwatch clock;
-      extension->evaluate(ocp, t.xs);
+      extension->evaluate(data, t.xs);
       result.times.rollout_us += clock.us();
     }
     return cost;
@@ -68,7 +69,7 @@ const SolveResult& AgdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
   double grad_norm = std::numeric_limits<double>::quiet_NaN();
   if (!std::isfinite(cost)) tracker.diverged();
   for (int k = 0; tracker.mayStart(); ++k) {
-    grad_norm = timedGradient(ocp, t.xs, t.us, grad_, result.times, extension);
+    grad_norm = timedGradient(ocp, data, t.xs, t.us, grad_, result.times, extension);
     if (bounds.enabled()) grad_norm = projectedGradientNorm(bounds, t.us, grad_);
     if (tracker.converged(grad_norm)) break;
     Stopwatch clock;

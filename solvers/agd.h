@@ -29,11 +29,11 @@ class AgdSolver : public Solver {
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
   std::vector<ParameterPart> parameterDocs() const override;
-  const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
+  const SolveResult& solve(const Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
   // The same iterations on J + sum_k P_k, an extension's (problems/
   // objective.h; agd-al's augmented Lagrangian, begun on this OCP; null: J).
   // The trace and result record J and the norm of the extended gradient.
-  const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget,
+  const SolveResult& solve(const Ocp& ocp, Trajectory& trajectory, const Budget& budget,
                            ObjectiveExtension* extension);
   void reset() override;
 

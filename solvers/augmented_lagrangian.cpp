@@ -70,6 +70,10 @@ void AugmentedLagrangian::begin(const Ocp& ocp) {
     mu_ = s_.penalty_initial;
     previous_violation_ = kInf;
   }
+  if (scratch_ocp_ != ocp.id()) {
+    scratch_ = constraints.createData(ocp.familyFrames());
+    scratch_ocp_ = ocp.id();
+  }
   constraints_ = &constraints;
 }
 
@@ -84,8 +88,9 @@ double AugmentedLagrangian::updateWeights() {
   return sum;
 }
 
-double AugmentedLagrangian::evaluate(const Ocp& ocp, const std::vector<Vec>& xs) {
-  for (size_t k = 1; k < g_.size(); ++k) constraints_->calc(*ocp.node(k).dyn, xs[k], g_[k]);
+double AugmentedLagrangian::evaluate(const OcpData& data, const std::vector<Vec>& xs) {
+  for (size_t k = 1; k < g_.size(); ++k)
+    constraints_->calc(*scratch_, *data.node(k).dyn, xs[k], g_[k]);
   return updateWeights();
 }
 
@@ -104,20 +109,20 @@ double AugmentedLagrangian::iterationDone(int iteration) {
 }
 
 double AugmentedLagrangian::trialValue(int k, const DynamicsData& d, const VecRef& x) {
-  constraints_->calc(d, x, g_trial_);
+  constraints_->calc(*scratch_, d, x, g_trial_);
   const Vec& lambda = lambda_[k];
   return ((lambda + mu_ * g_trial_).cwiseMax(0.0).squaredNorm() - lambda.squaredNorm()) / (2 * mu_);
 }
 
 void AugmentedLagrangian::addStateGradient(int k, const DynamicsData& d, const VecRef& x,
-                                           Vec& lx) const {
-  if (active_[k]) constraints_->addJacobianTransposeTimes(d, x, weight_[k], lx);
+                                           Vec& lx) {
+  if (active_[k]) constraints_->addJacobianTransposeTimes(*scratch_, d, x, weight_[k], lx);
 }
 
 void AugmentedLagrangian::addGaussNewton(int k, const DynamicsData& d, const VecRef& x, Vec& lx,
                                          Mat& lxx) {
   if (!active_[k]) return;
-  constraints_->jacobian(d, x, jacobian_);
+  constraints_->jacobian(*scratch_, d, x, jacobian_);
   for (int i = 0; i < jacobian_.rows(); ++i) {
     if (weight_[k][i] <= 0) continue;
     lx.noalias() += weight_[k][i] * jacobian_.row(i).transpose();

@@ -58,10 +58,10 @@ class AugmentedLagrangian : public ObjectiveExtension {
   // the weights at the iterate; iterationDone makes the updates above when
   // M divides iteration + 1; the state gradient is (dg/dx)^T w_k, the
   // Gauss-Newton Hessian mu (dg/dx)^T (dg/dx) over node k's rows with w > 0.
-  double evaluate(const Ocp& ocp, const std::vector<Vec>& xs) override;
+  double evaluate(const OcpData& data, const std::vector<Vec>& xs) override;
   double iterationDone(int iteration) override;
   double trialValue(int k, const DynamicsData& d, const VecRef& x) override;
-  void addStateGradient(int k, const DynamicsData& d, const VecRef& x, Vec& lx) const override;
+  void addStateGradient(int k, const DynamicsData& d, const VecRef& x, Vec& lx) override;
   void addGaussNewton(int k, const DynamicsData& d, const VecRef& x, Vec& lx, Mat& lxx) override;
 
   // Node k's multipliers (k = 1..N; empty before the first constrained solve).
@@ -81,6 +81,9 @@ class AugmentedLagrangian : public ObjectiveExtension {
   FieldTable<Settings> fields_;
   Settings s_;
   const ConstraintSet* constraints_ = nullptr;  // the solving OCP's
+  // The families' scratch, for the frames of the OCP of that id (Ocp::familyFrames).
+  std::unique_ptr<ConstraintSet::Data> scratch_;
+  std::uint64_t scratch_ocp_ = 0;
   // Per node 0..N (node 0, the fixed initial state, stays unused).
   std::vector<Vec> lambda_, g_, weight_;
   std::vector<bool> active_;  // whether weight_[k] has a nonzero entry

@@ -21,7 +21,8 @@ class AugmentedSolver : public Solver {
     return j;
   }
   std::vector<ParameterPart> parameterDocs() const override { return al_.parameterDocs(inner_); }
-  const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override {
+  const SolveResult& solve(const Ocp& ocp, Trajectory& trajectory,
+                           const Budget& budget) override {
     if (ocp.constraints().empty()) return inner_.solve(ocp, trajectory, budget);
     al_.begin(ocp);
     const SolveResult& result = inner_.solve(ocp, trajectory, budget, &al_);

@@ -88,16 +88,16 @@ bool DdpSolver::nodeStep(const Ocp&, const Vec&, const Mat& Quu, const Vec& Qu, 
 
 const ControlBounds& DdpSolver::bounds(const Ocp&) const { return unbounded(); }
 
-bool DdpSolver::backwardPass(const Ocp& ocp, const Trajectory& t,
+bool DdpSolver::backwardPass(const Ocp& ocp, const OcpData& d, const Trajectory& t,
                              ObjectiveExtension* extension) {
   const int N = ocp.horizon();
-  Vx_[N] = ocp.node(N).lx;
-  Vxx_[N] = ocp.node(N).lxx;
-  if (extension) extension->addGaussNewton(N, *ocp.node(N).dyn, t.xs[N], Vx_[N], Vxx_[N]);
+  Vx_[N] = d.node(N).lx;
+  Vxx_[N] = d.node(N).lxx;
+  if (extension) extension->addGaussNewton(N, *d.node(N).dyn, t.xs[N], Vx_[N], Vxx_[N]);
   Vxx_[N].diagonal().array() += reg_;
   d1_ = d2_ = 0;
   for (int k = N - 1; k >= 0; --k) {
-    const NodeData& n = ocp.node(k);
+    const NodeData& n = d.node(k);
     const Mat& fx = n.dyn->fx;
     const Mat& fu = n.dyn->fu;
     fxT_Vxx_.noalias() = fx.transpose() * Vxx_[k + 1];
@@ -142,7 +142,7 @@ bool DdpSolver::backwardPass(const Ocp& ocp, const Trajectory& t,
   return true;
 }
 
-double DdpSolver::forwardPass(Ocp& ocp, const Trajectory& t, double alpha,
+double DdpSolver::forwardPass(const Ocp& ocp, OcpData& d, const Trajectory& t, double alpha,
                               ObjectiveExtension* extension) {
   const int N = ocp.horizon();
   xs_try_[0] = ocp.initialState();
@@ -152,27 +152,28 @@ double DdpSolver::forwardPass(Ocp& ocp, const Trajectory& t, double alpha,
     us_try_[k] = t.us[k] + alpha * k_[k];
     us_try_[k].noalias() += K_[k] * dx_;
     clampToBounds(bounds(ocp), us_try_[k]);
-    cost += ocp.step(k, xs_try_[k], us_try_[k], xs_try_[k + 1]);
+    cost += ocp.step(d, k, xs_try_[k], us_try_[k], xs_try_[k + 1]);
     if (!std::isfinite(cost)) return cost;  // the rest of a blown-up rollout is wasted time
     // step() left x_k's kinematics in node k's data.
-    if (extension && k > 0) penalty += extension->trialValue(k, *ocp.node(k).dyn, xs_try_[k]);
+    if (extension && k > 0) penalty += extension->trialValue(k, *d.node(k).dyn, xs_try_[k]);
   }
-  trial_cost_ = cost + ocp.terminalCost(xs_try_[N]);
-  if (extension) penalty += extension->trialValue(N, *ocp.node(N).dyn, xs_try_[N]);
+  trial_cost_ = cost + ocp.terminalCost(d, xs_try_[N]);
+  if (extension) penalty += extension->trialValue(N, *d.node(N).dyn, xs_try_[N]);
   return trial_cost_ + penalty;
 }
 
-const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
+const SolveResult& DdpSolver::solve(const Ocp& ocp, Trajectory& t, const Budget& budget) {
   return solve(ocp, t, budget, nullptr);
 }
 
-const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget,
+const SolveResult& DdpSolver::solve(const Ocp& ocp, Trajectory& t, const Budget& budget,
                                     ObjectiveExtension* extension) {
   const int N = ocp.horizon();
   if (static_cast<int>(t.us.size()) != N ||
       std::any_of(t.us.begin(), t.us.end(), [&](const Vec& u) { return u.size() != ocp.nu(); }))
     throw std::invalid_argument("trajectory.us: needs " + std::to_string(N) + " controls of " +
                                 std::to_string(ocp.nu()) + " entries");
+  OcpData& data = dataFor(ocp);
   SolveResult& result = result_;
   BudgetTracker tracker(budget, result);
   allocate(ocp);
@@ -180,9 +181,9 @@ const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
   for (Vec& u : t.us) clampToBounds(bounds(ocp), u);
 
   Stopwatch clock;
-  double cost = ocp.rollout(t.us, t.xs);  // J; merit is what the line search compares
+  double cost = ocp.rollout(data, t.us, t.xs);  // J; merit is what the line search compares
   double merit = cost;
-  if (extension && std::isfinite(cost)) merit += extension->evaluate(ocp, t.xs);
+  if (extension && std::isfinite(cost)) merit += extension->evaluate(data, t.xs);
   result.times.rollout_us += clock.lap();
   result.initial_cost = cost;
   double grad_norm = std::numeric_limits<double>::quiet_NaN();
@@ -191,13 +192,13 @@ const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
   for (int iteration = 0; tracker.mayStart(); ++iteration) {
     clock.lap();
     if (!derivatives_current) {
-      ocp.calcDiff(t.xs, t.us, true);
+      ocp.calcDiff(data, t.xs, t.us, true);
       result.times.derivatives_us += clock.lap();
       derivatives_current = true;
       gradient_current = false;
     }
     if (!gradient_current) {
-      ocp.gradientOverCalcDiff(grad_, t.xs, extension);
+      ocp.gradientOverCalcDiff(data, grad_, t.xs, extension);
       grad_norm = projectedGradientNorm(bounds(ocp), t.us, grad_);
       gradient_current = true;
       if (!std::isfinite(grad_norm)) {
@@ -207,17 +208,17 @@ const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
       }
     }
     // Before the convergence test, so a converged solve returns gains at its solution.
-    bool direction = backwardPass(ocp, t, extension);
+    bool direction = backwardPass(ocp, data, t, extension);
     while (!direction && reg_ < settings_.reg_max) {
       increaseRegularisation();
-      direction = backwardPass(ocp, t, extension);
+      direction = backwardPass(ocp, data, t, extension);
     }
     result.times.algebra_us += clock.lap();
     if (tracker.converged(grad_norm)) break;
 
     bool accepted = false;
     for (double alpha = 1; direction && alpha >= settings_.alpha_min; alpha *= 0.5) {
-      const double trial = forwardPass(ocp, t, alpha, extension);
+      const double trial = forwardPass(ocp, data, t, alpha, extension);
       if (!std::isfinite(trial)) continue;
       const double expected = -alpha * (d1_ + 0.5 * alpha * d2_);
       if (std::abs(d1_) < settings_.th_grad || merit - trial >= settings_.th_accept * expected) {
@@ -232,7 +233,7 @@ const SolveResult& DdpSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budge
     if (extension) {
       // The accepted trial's rollout left its data in the nodes; a new
       // multiplier or penalty changes the merit and its gradient.
-      if (accepted) extension->evaluate(ocp, t.xs);
+      if (accepted) extension->evaluate(data, t.xs);
       merit = cost + extension->iterationDone(iteration);
       gradient_current = false;
     }

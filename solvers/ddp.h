@@ -61,11 +61,11 @@ class DdpSolver : public Solver {
   nlohmann::json parameters() const override;
   std::vector<ParameterPart> parameterDocs() const override;
   // Throws std::invalid_argument when trajectory.us is not N controls of nu entries.
-  const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
+  const SolveResult& solve(const Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
   // The same iterations on J + sum_k P_k, an extension's (problems/
   // objective.h; ddp-al's augmented Lagrangian, begun on this OCP; null: J).
   // The trace and result record J and the extended gradient's norm.
-  const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget,
+  const SolveResult& solve(const Ocp& ocp, Trajectory& trajectory, const Budget& budget,
                            ObjectiveExtension* extension);
   void reset() override { reg_ = settings_.reg_init; }
   // N gains nu x nx from the last backward pass: at the returned iterate when
@@ -94,13 +94,15 @@ class DdpSolver : public Solver {
 
   // Sizes the per-node storage for the OCP; allocates only when N, nx or nu change.
   void allocate(const Ocp& ocp);
-  // Gains, Vx, Vxx, d1, d2 from the OCP's last calcDiff at t (and the
+  // Gains, Vx, Vxx, d1, d2 from the last calcDiff into d at t (and the
   // penalty's derivatives there); false when Quu + reg I is not positive
   // definite or the value function is not finite.
-  bool backwardPass(const Ocp& ocp, const Trajectory& t, ObjectiveExtension* extension);
+  bool backwardPass(const Ocp& ocp, const OcpData& d, const Trajectory& t,
+                    ObjectiveExtension* extension);
   // Rolls the trial (xs_try_, us_try_) out from x0 along step alpha; returns
   // J + the penalty there, with J in trial_cost_.
-  double forwardPass(Ocp& ocp, const Trajectory& t, double alpha, ObjectiveExtension* extension);
+  double forwardPass(const Ocp& ocp, OcpData& d, const Trajectory& t, double alpha,
+                     ObjectiveExtension* extension);
   void increaseRegularisation();
 
   Settings settings_ = fields().defaults();

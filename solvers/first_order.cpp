@@ -2,17 +2,19 @@
 
 namespace mpc {
 
-double timedRollout(Ocp& ocp, const std::vector<Vec>& us, std::vector<Vec>& xs, SolveTimes& t) {
+double timedRollout(const Ocp& ocp, OcpData& d, const std::vector<Vec>& us, std::vector<Vec>& xs,
+                    SolveTimes& t) {
   Stopwatch clock;
-  const double cost = ocp.rollout(us, xs);
+  const double cost = ocp.rollout(d, us, xs);
   t.rollout_us += clock.us();
   return cost;
 }
 
-double timedGradient(Ocp& ocp, const std::vector<Vec>& xs, const std::vector<Vec>& us,
-                     std::vector<Vec>& grad, SolveTimes& t, const ObjectiveExtension* extension) {
+double timedGradient(const Ocp& ocp, OcpData& d, const std::vector<Vec>& xs,
+                     const std::vector<Vec>& us, std::vector<Vec>& grad, SolveTimes& t,
+                     ObjectiveExtension* extension) {
   Stopwatch clock;
-  const double norm = ocp.gradient(xs, us, grad, extension);
+  const double norm = ocp.gradient(d, xs, us, grad, extension);
   t.derivatives_us += clock.us();
   return norm;
 }

@@ -7,12 +7,13 @@
 namespace mpc {
 
 // Rolls out us from the OCP's x0 into xs; returns J (non-finite if it diverged).
-double timedRollout(Ocp& ocp, const std::vector<Vec>& us, std::vector<Vec>& xs, SolveTimes& t);
+double timedRollout(const Ocp& ocp, OcpData& d, const std::vector<Vec>& us, std::vector<Vec>& xs,
+                    SolveTimes& t);
 // dJ/dU at the rolled-out (xs, us) into grad (with an extension, of J plus
 // its P_k: Ocp::gradient); returns its norm.
-double timedGradient(Ocp& ocp, const std::vector<Vec>& xs, const std::vector<Vec>& us,
-                     std::vector<Vec>& grad, SolveTimes& t,
-                     const ObjectiveExtension* extension = nullptr);
+double timedGradient(const Ocp& ocp, OcpData& d, const std::vector<Vec>& xs,
+                     const std::vector<Vec>& us, std::vector<Vec>& grad, SolveTimes& t,
+                     ObjectiveExtension* extension = nullptr);
 // Resizes v to the OCP's N controls of size nu (no-op when already so).
 void resizeControls(const Ocp& ocp, std::vector<Vec>& v);
 

@@ -29,19 +29,20 @@ nlohmann::json GdSolver::parameters() const { return fields().write(s_); }
 
 std::vector<ParameterPart> GdSolver::parameterDocs() const { return {{"gd", fields().docs()}}; }
 
-const SolveResult& GdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
+const SolveResult& GdSolver::solve(const Ocp& ocp, Trajectory& t, const Budget& budget) {
+  OcpData& data = dataFor(ocp);
   SolveResult& result = result_;
   BudgetTracker tracker(budget, result);
   resizeControls(ocp, grad_);
   resizeControls(ocp, trial_us_);
   trial_xs_.resize(ocp.horizon() + 1, ocp.initialState());
 
-  double cost = timedRollout(ocp, t.us, t.xs, result.times);
+  double cost = timedRollout(ocp, data, t.us, t.xs, result.times);
   result.initial_cost = cost;
   double grad_norm = std::numeric_limits<double>::quiet_NaN();
   if (!std::isfinite(cost)) tracker.diverged();
   while (tracker.mayStart()) {
-    grad_norm = timedGradient(ocp, t.xs, t.us, grad_, result.times);
+    grad_norm = timedGradient(ocp, data, t.xs, t.us, grad_, result.times);
     if (tracker.converged(grad_norm)) break;
     bool accepted = false;
     double step = s_.alpha;
@@ -49,7 +50,7 @@ const SolveResult& GdSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget
       Stopwatch clock;
       for (int n = 0; n < ocp.horizon(); ++n) trial_us_[n] = t.us[n] - step * grad_[n];
       result.times.algebra_us += clock.us();
-      const double trial = timedRollout(ocp, trial_us_, trial_xs_, result.times);
+      const double trial = timedRollout(ocp, data, trial_us_, trial_xs_, result.times);
       accepted = std::isfinite(trial) &&
                  (!s_.armijo || trial <= cost - s_.armijo_c * step * grad_norm * grad_norm);
       if (accepted) cost = trial;

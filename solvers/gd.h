@@ -16,7 +16,7 @@ class GdSolver : public Solver {
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
   std::vector<ParameterPart> parameterDocs() const override;
-  const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
+  const SolveResult& solve(const Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
   void reset() override {}
 
  private:

@@ -30,9 +30,10 @@ constexpr Number kNoBound = 2e19;
 // Ipopt visits and shared by the eval_* calls at that point.
 class OcpNlp : public Ipopt::TNLP {
  public:
-  OcpNlp(Ocp& ocp, const Trajectory& start, bool gauss_newton, BudgetTracker& tracker,
-         SolveResult& result)
+  OcpNlp(const Ocp& ocp, OcpData& data, const Trajectory& start, bool gauss_newton,
+         BudgetTracker& tracker, SolveResult& result)
       : ocp_(ocp),
+        data_(data),
         start_(start),
         gauss_newton_(gauss_newton),
         tracker_(tracker),
@@ -97,12 +98,12 @@ class OcpNlp : public Ipopt::TNLP {
   bool eval_g(Index, const Number* w, bool new_x, Index, Number* g) override {
     setPoint(w, new_x);
     if (!evaluate()) return false;
-    // ocp.step and ocp.terminalCost left the frames' positions at x_1..x_N in the nodes.
+    // ocp.step and ocp.terminalCost left the frames' positions at x_1..x_N in data_.
     const ConstraintSet& constraints = ocp_.constraints();
     for (int k = 0; k < N_; ++k) {
       Eigen::Map<Vec>(g + k * nx_, nx_) = xs_[k + 1] - f_[k];
       if (mc_ > 0)
-        constraints.calc(*ocp_.node(k + 1).dyn, xs_[k + 1],
+        constraints.calc(data_.constraints(), *data_.node(k + 1).dyn, xs_[k + 1],
                          Eigen::Map<Vec>(g + pathRow(k + 1), mc_));
     }
     return true;
@@ -112,8 +113,8 @@ class OcpNlp : public Ipopt::TNLP {
     setPoint(w, new_x);
     if (!differentiate()) return false;
     for (int k = 0; k < N_; ++k) {
-      Eigen::Map<Vec>(grad_f + uIndex(k), nu_) = ocp_.node(k).lu;
-      Eigen::Map<Vec>(grad_f + xIndex(k + 1), nx_) = ocp_.node(k + 1).lx;
+      Eigen::Map<Vec>(grad_f + uIndex(k), nu_) = data_.node(k).lu;
+      Eigen::Map<Vec>(grad_f + xIndex(k + 1), nx_) = data_.node(k + 1).lx;
     }
     return true;
   }
@@ -147,7 +148,7 @@ class OcpNlp : public Ipopt::TNLP {
     if (!differentiate()) return false;
     Number* v = values;
     for (int k = 0; k < N_; ++k) {
-      const DynamicsData& d = *ocp_.node(k).dyn;
+      const DynamicsData& d = *data_.node(k).dyn;
       if (k > 0) {
         Eigen::Map<Mat>(v, nx_, nx_) = -d.fx;
         v += nx_ * nx_;
@@ -159,7 +160,7 @@ class OcpNlp : public Ipopt::TNLP {
     }
     for (int k = 1; k <= N_ && mc_ > 0; ++k) {
       Eigen::Map<Mat> block(v, mc_, nx_);
-      ocp_.constraints().jacobian(*ocp_.node(k).dyn, xs_[k], block);
+      ocp_.constraints().jacobian(data_.constraints(), *data_.node(k).dyn, xs_[k], block);
       v += mc_ * nx_;
     }
     return true;
@@ -198,10 +199,10 @@ class OcpNlp : public Ipopt::TNLP {
         for (int i = j; i < h.rows(); ++i) values[e++] = obj_factor * h(i, j);
     };
     for (int k = 0; k < N_; ++k) {
-      lower(ocp_.node(k).luu);
-      lower(ocp_.node(k + 1).lxx);
+      lower(data_.node(k).luu);
+      lower(data_.node(k + 1).lxx);
       if (k == 0) continue;
-      const Mat& lux = ocp_.node(k).lux;
+      const Mat& lux = data_.node(k).lux;
       for (int j = 0; j < nx_; ++j)
         for (int i = 0; i < nu_; ++i) values[e++] = obj_factor * lux(i, j);
     }
@@ -271,9 +272,9 @@ class OcpNlp : public Ipopt::TNLP {
       values_finite_ = false;
       evaluated_ = true;
       if (!guarded([&] {
-            cost_ = ocp_.terminalCost(xs_[N_]);
+            cost_ = ocp_.terminalCost(data_, xs_[N_]);
             for (int k = 0; k < N_; ++k) {
-              cost_ += ocp_.step(k, xs_[k], us_[k], f_[k]);
+              cost_ += ocp_.step(data_, k, xs_[k], us_[k], f_[k]);
               finite = finite && f_[k].allFinite();
             }
           }))
@@ -284,7 +285,7 @@ class OcpNlp : public Ipopt::TNLP {
     return values_finite_;
   }
 
-  // The OCP's node derivatives at the point, read in place (ocp.step at the
+  // The node derivatives at the point, read in place in data_ (ocp.step at the
   // same point rewrites only values calcDiff computed too); false when the
   // first derivatives are not finite.
   bool differentiate() {
@@ -292,11 +293,11 @@ class OcpNlp : public Ipopt::TNLP {
       Stopwatch clock;
       derivatives_finite_ = false;
       differentiated_ = true;
-      if (!guarded([&] { ocp_.calcDiff(xs_, us_, gauss_newton_); })) return false;
+      if (!guarded([&] { ocp_.calcDiff(data_, xs_, us_, gauss_newton_); })) return false;
       result_.times.derivatives_us += clock.us();
-      bool finite = ocp_.node(N_).lx.allFinite();
+      bool finite = data_.node(N_).lx.allFinite();
       for (int k = 0; k < N_; ++k) {
-        const NodeData& n = ocp_.node(k);
+        const NodeData& n = data_.node(k);
         finite = finite && n.lx.allFinite() && n.lu.allFinite() && n.dyn->fx.allFinite() &&
                  n.dyn->fu.allFinite();
       }
@@ -320,7 +321,8 @@ class OcpNlp : public Ipopt::TNLP {
     }
   }
 
-  Ocp& ocp_;
+  const Ocp& ocp_;
+  OcpData& data_;
   const Trajectory& start_;
   const bool gauss_newton_;
   BudgetTracker& tracker_;
@@ -383,13 +385,15 @@ std::vector<ParameterPart> IpoptSolver::parameterDocs() const {
   return {{"ipopt", fields().docs()}};
 }
 
-const SolveResult& IpoptSolver::solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) {
+const SolveResult& IpoptSolver::solve(const Ocp& ocp, Trajectory& trajectory,
+                                      const Budget& budget) {
+  OcpData& data = dataFor(ocp);
   SolveResult& result = result_;
   BudgetTracker tracker(budget, result);
   bound_multipliers_.clear();
   resizeControls(ocp, trajectory.us);
   trajectory.xs.resize(ocp.horizon() + 1);
-  result.initial_cost = timedRollout(ocp, trajectory.us, trajectory.xs, result.times);
+  result.initial_cost = timedRollout(ocp, data, trajectory.us, trajectory.xs, result.times);
 
   if (!app_) {
     auto app = std::make_unique<Application>();
@@ -413,7 +417,7 @@ const SolveResult& IpoptSolver::solve(Ocp& ocp, Trajectory& trajectory, const Bu
   // two are the same.
   options.SetNumericValue("acceptable_tol", tol);
 
-  auto* nlp = new OcpNlp(ocp, trajectory, s_.gauss_newton, tracker, result);
+  auto* nlp = new OcpNlp(ocp, data, trajectory, s_.gauss_newton, tracker, result);
   const Ipopt::SmartPtr<Ipopt::TNLP> owner = nlp;
   const Ipopt::ApplicationReturnStatus ipopt_status = app_->ipopt->OptimizeTNLP(owner);
   if (nlp->error()) std::rethrow_exception(nlp->error());
@@ -424,7 +428,7 @@ const SolveResult& IpoptSolver::solve(Ocp& ocp, Trajectory& trajectory, const Bu
   double cost = result.initial_cost;
   if (result.status != SolveStatus::Diverged && !nlp->finalControls().empty()) {
     std::vector<Vec> xs(trajectory.xs.size());
-    const double rolled = timedRollout(ocp, nlp->finalControls(), xs, result.times);
+    const double rolled = timedRollout(ocp, data, nlp->finalControls(), xs, result.times);
     if (std::isfinite(rolled)) {
       trajectory.us = nlp->finalControls();
       bound_multipliers_ = nlp->boundMultipliers();

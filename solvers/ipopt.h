@@ -57,7 +57,7 @@ class IpoptSolver : public Solver {
   void setParameters(const nlohmann::json& params) override;
   nlohmann::json parameters() const override;
   std::vector<ParameterPart> parameterDocs() const override;
-  const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
+  const SolveResult& solve(const Ocp& ocp, Trajectory& trajectory, const Budget& budget) override;
   // Nothing carries over: each solve starts Ipopt's multipliers afresh.
   void reset() override {}
   // The control bounds' multipliers z_L - z_U of the last solve's returned

@@ -30,7 +30,8 @@ std::vector<ParameterPart> NesterovSolver::parameterDocs() const {
   return {{"nesterov", fields().docs()}};
 }
 
-const SolveResult& NesterovSolver::solve(Ocp& ocp, Trajectory& t, const Budget& budget) {
+const SolveResult& NesterovSolver::solve(const Ocp& ocp, Trajectory& t, const Budget& budget) {
+  OcpData& data = dataFor(ocp);
   SolveResult& result = result_;
   BudgetTracker tracker(budget, result);
   const int N = ocp.horizon();
@@ -38,7 +39,7 @@ const SolveResult& NesterovSolver::solve(Ocp& ocp, Trajectory& t, const Budget& 
   y_xs_.resize(N + 1, ocp.initialState());
   next_xs_.resize(N + 1, ocp.initialState());
 
-  double cost = timedRollout(ocp, t.us, t.xs, result.times);
+  double cost = timedRollout(ocp, data, t.us, t.xs, result.times);
   result.initial_cost = cost;
   double grad_norm = std::numeric_limits<double>::quiet_NaN();
   if (!std::isfinite(cost)) tracker.diverged();
@@ -47,7 +48,7 @@ const SolveResult& NesterovSolver::solve(Ocp& ocp, Trajectory& t, const Budget& 
   double y_cost = cost;
   double momentum_t = 1;
   while (tracker.mayStart()) {
-    grad_norm = timedGradient(ocp, y_xs_, y_us_, grad_, result.times);
+    grad_norm = timedGradient(ocp, data, y_xs_, y_us_, grad_, result.times);
     if (tracker.converged(grad_norm)) {
       // The gradient that met the tolerance is y's, so y is the solution.
       t.us = y_us_;
@@ -58,7 +59,7 @@ const SolveResult& NesterovSolver::solve(Ocp& ocp, Trajectory& t, const Budget& 
     Stopwatch clock;
     for (int n = 0; n < N; ++n) next_us_[n] = y_us_[n] - s_.alpha * grad_[n];
     result.times.algebra_us += clock.lap();
-    const double next_cost = timedRollout(ocp, next_us_, next_xs_, result.times);
+    const double next_cost = timedRollout(ocp, data, next_us_, next_xs_, result.times);
     if (!std::isfinite(next_cost)) {
       tracker.diverged();
       break;
@@ -85,7 +86,7 @@ const SolveResult& NesterovSolver::solve(Ocp& ocp, Trajectory& t, const Budget& 
       y_xs_ = t.xs;
       y_cost = cost;
     } else {
-      y_cost = timedRollout(ocp, y_us_, y_xs_, result.times);
+      y_cost = timedRollout(ocp, data, y_us_, y_xs_, result.times);
       if (!std::isfinite(y_cost)) {
         // An extrapolation that does not roll out: restart from u+.
         y_us_ = t.us;

@@ -73,11 +73,21 @@ class Solver {
   // The result is the solver's own, overwritten by its next solve (copy it to
   // keep it): its trace keeps its capacity, so that a solve of no more
   // iterations than an earlier one allocates no result.
-  virtual const SolveResult& solve(Ocp& ocp, Trajectory& trajectory, const Budget& budget) = 0;
+  // The OCP is read, never changed: the passes write into the solver's own
+  // data (dataFor).
+  virtual const SolveResult& solve(const Ocp& ocp, Trajectory& trajectory,
+                                   const Budget& budget) = 0;
   // Forgets what carries over between warm-started solves.
   virtual void reset() = 0;
   // Feedback gains K_k (u = u_k + K_k (x - x_k)) of the last solve; empty if none.
   virtual const std::vector<Mat>& feedbackGains() const;
+
+ protected:
+  // The solver's data for ocp (Ocp::data): kept across the solves of one OCP.
+  OcpData& dataFor(const Ocp& ocp) { return ocp.data(data_); }
+
+ private:
+  std::unique_ptr<OcpData> data_;
 };
 
 }  // namespace mpc

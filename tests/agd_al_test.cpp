@@ -64,7 +64,8 @@ TEST_P(AgdAlOpenLoop, ReachesIpoptsConstrainedOptimum) {
   Trajectory ipopt = p.guess;
   ASSERT_EQ(makeSolver("ipopt")->solve(p.ocp, ipopt, Budget{300, 0, 1e-9}).status,
             SolveStatus::Converged);
-  const double optimum = p.ocp.rollout(ipopt.us, ipopt.xs);
+  const auto data = p.ocp.createData();
+  const double optimum = p.ocp.rollout(*data, ipopt.us, ipopt.xs);
   EXPECT_LE(test::maxViolation(p.ocp, ipopt.us), 1e-6);
 
   Config free = c;
@@ -81,7 +82,7 @@ TEST_P(AgdAlOpenLoop, ReachesIpoptsConstrainedOptimum) {
   EXPECT_EQ(solver->solve(p.ocp, t, Budget{2000}).iterations, 2000);
   solver->setParameters({{"penalty_max", 100}, {"alpha", 0.005}});
   EXPECT_EQ(solver->solve(p.ocp, t, Budget{2000}).iterations, 2000);
-  const double cost = p.ocp.rollout(t.us, t.xs);
+  const double cost = p.ocp.rollout(*data, t.us, t.xs);
   const double violation = test::maxViolation(p.ocp, t.us);
   EXPECT_NEAR(cost, optimum, 0.01 * std::abs(optimum));
   EXPECT_LE(violation, 1e-3);

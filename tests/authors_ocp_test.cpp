@@ -77,7 +77,8 @@ HandCost handCost(const ArmModel& arm, const Vec& x0, const std::vector<Vec>& us
 
 // A fixed trajectory away from the optimum: gravity compensation plus a ramp.
 std::vector<Vec> fixedTorques(Ocp& ocp) {
-  const Vec g = ocp.gravity(paperQ0());
+  const auto data = ocp.createData();
+  const Vec g = ocp.gravity(*data, paperQ0());
   std::vector<Vec> us;
   for (int k = 0; k < ocp.horizon(); ++k) {
     Vec u = g;
@@ -98,10 +99,11 @@ class AuthorsOcp : public ::testing::Test {
   double ocpCost(double t) {
     setNodeTargets(ocp, config.task, t);
     std::vector<Vec> xs(ocp.horizon() + 1);
-    return ocp.rollout(fixedTorques(ocp), xs);
+    return ocp.rollout(*data, fixedTorques(ocp), xs);
   }
   Config config;
   Ocp ocp;
+  std::unique_ptr<OcpData> data = ocp.createData();
   Vec x0;
 };
 
@@ -142,7 +144,7 @@ TEST_F(AuthorsOcp, CostAfterTheStartEqualsTheHandComputation) {
       handCost(*config.arm, x0, fixedTorques(ocp), targets, {30, 30, 30, 30, 30, 30});
   EXPECT_NEAR(ocpCost(t), hand.total, 1e-9 * hand.total);
   // The OCP's end-effector point is MuJoCo's site: the same terminal position.
-  EXPECT_LT((ocp.node(5).dyn->frame(0).pos - hand.terminal_ee).norm(), 1e-12);
+  EXPECT_LT((data->node(5).dyn->frame(0).pos - hand.terminal_ee).norm(), 1e-12);
 }
 
 }  // namespace

@@ -98,7 +98,8 @@ std::vector<SampledProblem> problemsAtTheStart(const Config& c, int count) {
   Vec x0 = Vec::Zero(ocp.nx());
   x0.head(ocp.nu()) = c.initial_q;
   ocp.setInitialState(x0);
-  const Trajectory guess = Trajectory::constant(ocp, ocp.gravity(c.initial_q));
+  const auto data = ocp.createData();
+  const Trajectory guess = Trajectory::constant(ocp, ocp.gravity(*data, c.initial_q));
   return std::vector<SampledProblem>(count, {c.task.start_s, x0, guess});
 }
 

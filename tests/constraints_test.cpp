@@ -38,10 +38,11 @@ Settings allFamilies(const ArmModel& arm) {
   return s;
 }
 
-Vec valuesAt(const ConstraintSet& set, const DynamicsProvider& p, DynamicsData& d, const Vec& x) {
+Vec valuesAt(const ConstraintSet& set, ConstraintSet::Data& data, const DynamicsProvider& p,
+             DynamicsData& d, const Vec& x) {
   p.kinematics(d, x.head(p.nv()), false);
   Vec g(set.dim());
-  set.calc(d, x, g);
+  set.calc(data, d, x, g);
   return g;
 }
 
@@ -67,19 +68,19 @@ TEST(Constraints, ValuesAreSignedDistancesToTheBounds) {
   const Settings s = allFamilies(*test::arm());
   const ConstraintSet set(s.families(), 7);
   auto d = provider->createData();
-  set.addFrames(*d);
+  const auto data = set.createData(set.addFrames(*d));
   Vec x = Vec::Zero(14);
   x.head(7) = paperInitialConfiguration();
   x[0] = s.joint_upper_rad[0];         // joint 0 at its upper bound
   x[7 + 3] = -75 * M_PI / 180 - 0.01;  // joint 3 0.01 rad/s beyond its speed limit
-  const Vec g = valuesAt(set, *provider, *d, x);
+  const Vec g = valuesAt(set, *data, *provider, *d, x);
   EXPECT_NEAR(g[0], 0, 1e-12);
   // Its lower bound is the whole range away.
   EXPECT_NEAR(g[7], s.joint_lower_rad[0] - s.joint_upper_rad[0], 1e-12);
   EXPECT_NEAR(g[14 + 7 + 3], 0.01, 1e-12);
   EXPECT_LT(g.segment(14, 7).maxCoeff(), 0);
   x[0] = 0;
-  const Vec at_q0 = valuesAt(set, *provider, *d, x);
+  const Vec at_q0 = valuesAt(set, *data, *provider, *d, x);
   EXPECT_NEAR(at_q0[28], 0.2 - 0.2228, 1e-4);
   EXPECT_NEAR(violation(g, 14, 14), 0.01, 1e-12);
   EXPECT_EQ(violation(at_q0, 0, 14), 0.0);
@@ -90,7 +91,7 @@ TEST(Constraints, ValuesAreSignedDistancesToTheBounds) {
 void expectJacobiansMatchCentralDifferences(const ConstraintSet& set) {
   auto provider = makeDynamicsProvider("analytic", test::arm());
   auto d = provider->createData();
-  set.addFrames(*d);
+  const auto data = set.createData(set.addFrames(*d));
   std::mt19937 rng(3);
   const double h = 1e-6;
   for (int trial = 0; trial < 5; ++trial) {
@@ -101,15 +102,16 @@ void expectJacobiansMatchCentralDifferences(const ConstraintSet& set) {
       plus[j] += h;
       minus[j] -= h;
       fd.col(j) =
-          (valuesAt(set, *provider, *d, plus) - valuesAt(set, *provider, *d, minus)) / (2 * h);
+          (valuesAt(set, *data, *provider, *d, plus) - valuesAt(set, *data, *provider, *d, minus)) /
+          (2 * h);
     }
     provider->kinematics(*d, x.head(7), true);
     Mat gx(set.dim(), 14);
-    set.jacobian(*d, x, gx);
+    set.jacobian(*data, *d, x, gx);
     EXPECT_LT(test::relativeError(gx, fd), 1e-7) << "trial " << trial;
     const Vec w = Vec::Random(set.dim());
     Vec lx = Vec::Ones(14);
-    set.addJacobianTransposeTimes(*d, x, w, lx);
+    set.addJacobianTransposeTimes(*data, *d, x, w, lx);
     EXPECT_LT((lx - Vec::Ones(14) - gx.transpose() * w).norm(), 1e-12);
   }
 }
@@ -133,8 +135,8 @@ TEST(Constraints, HalfSpacesOnTwoSitesReadAFrameEach) {
   expectJacobiansMatchCentralDifferences(set);
   auto provider = makeDynamicsProvider("analytic", test::arm());
   auto d = provider->createData();
-  auto data = planes->createData();
-  planes->addFrames(*data, *d);
+  test::ResidualOnNode on(*planes, *d);
+  ResidualData* data = on.data.get();
   EXPECT_EQ(d->frameCount(), 2);
   std::mt19937 rng(2);
   const Vec x = test::randomState(rng, arm), u = Vec::Zero(0);
@@ -164,8 +166,8 @@ TEST(Constraints, EachFamilysProductsAreItsJacobians) {
   const VecRef xr = x, ur = u;
   for (const ConstraintFamily& f : allFamilies(*test::arm()).families()) {
     const Residual& r = *f.residual;
-    auto data = r.createData();
-    r.addFrames(*data, *d);
+    test::ResidualOnNode on(r, *d);
+    ResidualData* data = on.data.get();
     Mat rx(r.size(), 14), ru(r.size(), 7);
     r.calc(*data, {xr, ur, *d});
     r.jacobians(*data, {xr, ur, *d}, rx, ru);
@@ -207,7 +209,8 @@ TEST(Constraints, BadSettingsNameTheFamily) {
 
 double weightedCost(Ocp& ocp, const std::vector<Vec>& us, const std::vector<Vec>& w) {
   std::vector<Vec> xs(ocp.horizon() + 1);
-  const double cost = ocp.rollout(us, xs);
+  const auto data = ocp.createData();
+  const double cost = ocp.rollout(*data, us, xs);
   const std::vector<Vec> g = test::constraintValues(ocp, us);
   double penalty = 0;
   for (int k = 1; k <= ocp.horizon(); ++k) penalty += w[k].dot(g[k]);
@@ -225,10 +228,11 @@ TEST(Constraints, OcpGradientHookAddsTheConstraintsGradient) {
   for (Vec& u : t.us) u += 0.05 * test::randomTorque(rng, *test::arm());
   std::vector<Vec> w(ocp.horizon() + 1);
   for (Vec& v : w) v = Vec::Random(ocp.constraints().dim());
-  const test::FixedWeights hook(ocp.constraints(), w);
-  ocp.rollout(t.us, t.xs);
+  test::FixedWeights hook(ocp, w);
+  const auto data = ocp.createData();
+  ocp.rollout(*data, t.us, t.xs);
   std::vector<Vec> grad(ocp.horizon(), Vec(7));
-  ocp.gradient(t.xs, t.us, grad, &hook);
+  ocp.gradient(*data, t.xs, t.us, grad, &hook);
   const double h = 1e-6;
   double worst = 0, scale = 0;
   for (int k = 0; k < ocp.horizon(); ++k)

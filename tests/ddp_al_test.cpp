@@ -64,19 +64,21 @@ TEST(DdpAl, AnotherModelsProblemWithTheSameRowsStartsAfresh) {
 }
 
 // L(U) = J(U) + sum_k P_k at the AL's current multipliers and penalty.
-double merit(Ocp& ocp, AugmentedLagrangian& al, const std::vector<Vec>& us) {
+double merit(const Ocp& ocp, AugmentedLagrangian& al, const std::vector<Vec>& us) {
   std::vector<Vec> xs(ocp.horizon() + 1);
-  const double cost = ocp.rollout(us, xs);
-  return cost + al.evaluate(ocp, xs);
+  const auto data = ocp.createData();
+  const double cost = ocp.rollout(*data, us, xs);
+  return cost + al.evaluate(*data, xs);
 }
 
-// t: the unconstrained optimum (20 ddp iterations); al begun there with one
-// multiplier update.
-void updatedAtTheUnconstrainedOptimum(OpenLoopProblem& p, Trajectory& t, AugmentedLagrangian& al) {
+// t: the unconstrained optimum (20 ddp iterations), rolled out into data; al
+// begun there with one multiplier update.
+void updatedAtTheUnconstrainedOptimum(OpenLoopProblem& p, OcpData& data, Trajectory& t,
+                                      AugmentedLagrangian& al) {
   makeSolver("ddp")->solve(p.ocp, t, Budget{20});
   al.begin(p.ocp);
-  p.ocp.rollout(t.us, t.xs);
-  al.evaluate(p.ocp, t.xs);
+  p.ocp.rollout(data, t.us, t.xs);
+  al.evaluate(data, t.xs);
   al.iterationDone(0);
 }
 
@@ -90,18 +92,19 @@ TEST_P(AugmentedLagrangianDerivatives, GradientsAreTheMeritsBothWays) {
   OpenLoopProblem p = openLoopProblem(loadConfig(GetParam().config, GetParam().overrides));
   Trajectory t = p.guess;
   AugmentedLagrangian al(1);
-  updatedAtTheUnconstrainedOptimum(p, t, al);
+  const auto data = p.ocp.createData();
+  updatedAtTheUnconstrainedOptimum(p, *data, t, al);
   double largest = 0;
   for (const Vec& l : al.multipliers()) largest = std::max(largest, l.maxCoeff());
   ASSERT_GT(largest, 0) << "no multiplier: the constraint is not violated";
 
   const int N = p.ocp.horizon(), nu = p.ocp.nu();
   std::vector<Vec> over_calc_diff(N, Vec(nu)), adjoint(N, Vec(nu));
-  p.ocp.rollout(t.us, t.xs);
-  al.evaluate(p.ocp, t.xs);
-  p.ocp.calcDiff(t.xs, t.us, false);
-  p.ocp.gradientOverCalcDiff(over_calc_diff, t.xs, &al);
-  p.ocp.gradient(t.xs, t.us, adjoint, &al);
+  p.ocp.rollout(*data, t.us, t.xs);
+  al.evaluate(*data, t.xs);
+  p.ocp.calcDiff(*data, t.xs, t.us, false);
+  p.ocp.gradientOverCalcDiff(*data, over_calc_diff, t.xs, &al);
+  p.ocp.gradient(*data, t.xs, t.us, adjoint, &al);
   const double h = 1e-6;
   double worst = 0, scale = 0, between = 0;
   for (int k = 0; k < N; ++k) {
@@ -131,9 +134,10 @@ TEST(AugmentedLagrangian, GaussNewtonIsThePenaltysHessianOnLinearRows) {
   OpenLoopProblem p = openLoopProblem(loadConfig(joint.config, joint.overrides));
   Trajectory t = p.guess;
   AugmentedLagrangian al(1);
-  updatedAtTheUnconstrainedOptimum(p, t, al);
+  const auto data = p.ocp.createData();
+  updatedAtTheUnconstrainedOptimum(p, *data, t, al);
   const int N = p.ocp.horizon(), nx = p.ocp.nx();
-  const DynamicsData& d = *p.ocp.node(N).dyn;
+  const DynamicsData& d = *data->node(N).dyn;
   Vec lx = Vec::Zero(nx);
   Mat lxx = Mat::Zero(nx, nx);
   al.addGaussNewton(N, d, t.xs[N], lx, lxx);
@@ -168,11 +172,12 @@ TEST_P(DdpAlOpenLoop, ReachesIpoptsConstrainedOptimum) {
   Trajectory ipopt = p.guess;
   ASSERT_EQ(makeSolver("ipopt")->solve(p.ocp, ipopt, Budget{300, 0, 1e-9}).status,
             SolveStatus::Converged);
-  const double optimum = p.ocp.rollout(ipopt.us, ipopt.xs);
+  const auto data = p.ocp.createData();
+  const double optimum = p.ocp.rollout(*data, ipopt.us, ipopt.xs);
 
   Trajectory t = p.guess;
   EXPECT_EQ(makeSolver("ddp-al")->solve(p.ocp, t, Budget{3}).iterations, 3);
-  double cost = p.ocp.rollout(t.us, t.xs);
+  double cost = p.ocp.rollout(*data, t.us, t.xs);
   EXPECT_NEAR(cost, optimum, 0.01 * std::abs(optimum));
   EXPECT_LE(test::maxViolation(p.ocp, t.us), 1e-3);
   std::cout << GetParam().name << ": Ipopt J* = " << optimum << ", ddp-al at 3 iterations J = "
@@ -181,7 +186,7 @@ TEST_P(DdpAlOpenLoop, ReachesIpoptsConstrainedOptimum) {
   t = p.guess;
   const SolveResult r = makeSolver("ddp-al")->solve(p.ocp, t, Budget{30, 0, 1e-9});
   EXPECT_EQ(r.status, SolveStatus::Converged);
-  cost = p.ocp.rollout(t.us, t.xs);
+  cost = p.ocp.rollout(*data, t.us, t.xs);
   EXPECT_NEAR(cost, optimum, 1e-5 * std::abs(optimum));
   EXPECT_LE(test::maxViolation(p.ocp, t.us), 1e-6);
   std::cout << "converged in " << r.iterations << " iterations, J = " << cost << "\n";

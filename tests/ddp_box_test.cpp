@@ -97,7 +97,8 @@ TEST(DdpBox, ReachesIpoptsBoundedOptimumWithinOnePercentOnTheScenario) {
     Ocp ocp(c.dynamics, c.ocp);
     ocp.setInitialState(x0);
     setNodeTargets(ocp, c.task, t0);
-    const Trajectory guess = Trajectory::constant(ocp, ocp.gravity(x0.head(ocp.nu())));
+    const auto data = ocp.createData();
+    const Trajectory guess = Trajectory::constant(ocp, ocp.gravity(*data, x0.head(ocp.nu())));
 
     Trajectory reference = guess;
     auto ipopt = makeSolver("ipopt");
@@ -110,7 +111,7 @@ TEST(DdpBox, ReachesIpoptsBoundedOptimumWithinOnePercentOnTheScenario) {
     Trajectory t = guess;
     DdpBoxSolver box;
     const SolveResult r = box.solve(ocp, t, iterationsOf(200, 1e-9));
-    const double optimum = ocp.rollout(reference.us, reference.xs);
+    const double optimum = ocp.rollout(*data, reference.us, reference.xs);
     int needed = -1;
     for (size_t i = 0; i < r.trace.size() && needed < 0; ++i)
       if (r.trace[i].cost <= optimum + 0.01 * std::abs(optimum)) needed = static_cast<int>(i) + 1;

@@ -20,13 +20,15 @@ Budget toTolerance(double tolerance, int iterations) {
 
 double rolledOutCost(Ocp& ocp, const std::vector<Vec>& us) {
   std::vector<Vec> xs(ocp.horizon() + 1);
-  return ocp.rollout(us, xs);
+  const auto data = ocp.createData();
+  return ocp.rollout(*data, us, xs);
 }
 
 double gradientNorm(Ocp& ocp, const Trajectory& t) {
-  ocp.calcDiff(t.xs, t.us, false);
+  const auto data = ocp.createData();
+  ocp.calcDiff(*data, t.xs, t.us, false);
   std::vector<Vec> grad(ocp.horizon(), Vec(ocp.nu()));
-  ocp.gradientOverCalcDiff(grad, t.xs);
+  ocp.gradientOverCalcDiff(*data, grad, t.xs);
   double squared = 0;
   for (const Vec& g : grad) squared += g.squaredNorm();
   return std::sqrt(squared);
@@ -35,7 +37,8 @@ double gradientNorm(Ocp& ocp, const Trajectory& t) {
 // The returned states must be the rollout of the returned controls from x0.
 void expectFeasible(Ocp& ocp, const Trajectory& t) {
   std::vector<Vec> xs(ocp.horizon() + 1);
-  ocp.rollout(t.us, xs);
+  const auto data = ocp.createData();
+  ocp.rollout(*data, t.us, xs);
   ASSERT_EQ(t.xs.size(), xs.size());
   for (size_t k = 0; k < xs.size(); ++k)
     EXPECT_LE((t.xs[k] - xs[k]).norm(), 1e-12 * (1 + xs[k].norm())) << "node " << k;
@@ -86,7 +89,8 @@ TEST(Ddp, ConvergesOnThePaperProblemWithinThirtyIterations) {
 TEST(Ddp, SolutionIsAStationaryLocalMinimumOfTheRolledOutCost) {
   Ocp ocp = test::paperOcp();
   Trajectory t = test::gravityGuess(ocp);
-  ocp.rollout(t.us, t.xs);
+  const auto data = ocp.createData();
+  ocp.rollout(*data, t.us, t.xs);
   const double initial_gradient = gradientNorm(ocp, t);
   DdpSolver ddp;
   ASSERT_EQ(ddp.solve(ocp, t, toTolerance(1e-10, 50)).status, SolveStatus::Converged);
@@ -207,9 +211,10 @@ TEST(Ddp, FeedbackGainIsTheSensitivityOfTheSolutionWhereGaussNewtonIsExact) {
   // What is left between K_0 and du_0*/dx_0 is the regularisation (an error
   // of ~1e-4 at reg 1e-9, so it is set negligible) and the differences.
   Ocp ocp = test::paperOcp();
-  ocp.calcDiff(std::vector<Vec>(ocp.horizon() + 1, ocp.initialState()),
+  const auto data = ocp.createData();
+  ocp.calcDiff(*data, std::vector<Vec>(ocp.horizon() + 1, ocp.initialState()),
                std::vector<Vec>(ocp.horizon(), Vec::Zero(ocp.nu())), false);
-  const Eigen::Vector3d reachable = ocp.node(ocp.horizon()).dyn->frame(0).pos;
+  const Eigen::Vector3d reachable = data->node(ocp.horizon()).dyn->frame(0).pos;
   for (int k = 0; k <= ocp.horizon(); ++k) test::setTarget(ocp, k, reachable);
   const nlohmann::json params = {{"reg_min", 1e-15}, {"reg_init", 1e-15}};
   Trajectory t = test::gravityGuess(ocp);

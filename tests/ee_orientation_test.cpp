@@ -110,9 +110,8 @@ TEST_P(OrientationResidual, JacobianAndProductsMatchFiniteDifferences) {
   const Vec x_ref = Vec::Zero(2 * nv), none;
   const EeOrientation residual({*provider, x_ref, 0.04, none, none}, {arm->eeSite(), ""},
                                std::nullopt);
-  auto data = residual.createData(), moved_data = residual.createData();
-  residual.addFrames(*data, *dyn);
-  residual.addFrames(*moved_data, *moved);
+  test::ResidualOnNode on(residual, *dyn), moved_on(residual, *moved);
+  ResidualData *data = on.data.get(), *moved_data = moved_on.data.get();
   std::mt19937 rng(24);
   std::uniform_real_distribution<double> angle(0.1, 2.5), unit(-1, 1);
   const double h = 1e-6;
@@ -120,8 +119,8 @@ TEST_P(OrientationResidual, JacobianAndProductsMatchFiniteDifferences) {
     const Vec x = test::randomState(rng, *arm), u = Vec::Zero(nv);
     provider->kinematics(*dyn, x.head(nv), true);
     const Quaterniond reference(dyn->frame(0).rot * expSo3(angle(rng) * randomAxis(rng)));
-    static_cast<EeOrientation::Data&>(*data).setReference(reference);
-    static_cast<EeOrientation::Data&>(*moved_data).setReference(reference);
+    static_cast<EeOrientation::Params&>(*on.params).setReference(reference);
+    static_cast<EeOrientation::Params&>(*moved_on.params).setReference(reference);
     const VecRef xr = x, ur = u;
     const NodePoint p{xr, ur, *dyn};
     residual.calc(*data, p);

@@ -34,10 +34,11 @@ std::vector<Vec> adamStep(const std::vector<Vec>& us, const std::vector<std::vec
 }
 
 std::vector<Vec> gradientAt(Ocp& ocp, Trajectory& t) {
-  ocp.rollout(t.us, t.xs);
-  ocp.calcDiff(t.xs, t.us, false);
+  const auto data = ocp.createData();
+  ocp.rollout(*data, t.us, t.xs);
+  ocp.calcDiff(*data, t.xs, t.us, false);
   std::vector<Vec> g(ocp.horizon(), Vec(ocp.nu()));
-  ocp.gradientOverCalcDiff(g, t.xs);
+  ocp.gradientOverCalcDiff(*data, g, t.xs);
   return g;
 }
 
@@ -155,7 +156,8 @@ TEST(Nesterov, ConvergedSolveReturnsThePointWhoseGradientMetTheTolerance) {
   for (const Vec& g : gradientAt(ocp, rolled)) squared += g.squaredNorm();
   EXPECT_LE(std::sqrt(squared), tolerance) << "after " << r.iterations << " iterations";
   EXPECT_NEAR(std::sqrt(squared), r.grad_norm, 1e-12 * r.grad_norm);
-  EXPECT_EQ(ocp.rollout(t.us, rolled.xs), r.cost);
+  const auto data = ocp.createData();
+  EXPECT_EQ(ocp.rollout(*data, t.us, rolled.xs), r.cost);
   EXPECT_EQ(rolled.xs, t.xs) << "the returned states are the rollout of the returned controls";
 }
 
@@ -213,8 +215,9 @@ Mat hessian(Ocp& ocp, const std::vector<Vec>& us) {
   const int nu = ocp.nu(), n = ocp.horizon() * nu;
   std::vector<Vec> xs(ocp.horizon() + 1), grad(ocp.horizon());
   auto gradient = [&](const std::vector<Vec>& u) {
-    ocp.rollout(u, xs);
-    ocp.gradient(xs, u, grad);
+    const auto data = ocp.createData();
+    ocp.rollout(*data, u, xs);
+    ocp.gradient(*data, xs, u, grad);
     Vec g(n);
     for (int k = 0; k < ocp.horizon(); ++k) g.segment(k * nu, nu) = grad[k];
     return g;

@@ -12,10 +12,11 @@ namespace {
 
 class IpoptPathConstraints : public testing::TestWithParam<test::ConstrainedProblem> {};
 
-std::vector<Vec> shootingGradient(Ocp& ocp, const Trajectory& t, const ObjectiveExtension* hook) {
+std::vector<Vec> shootingGradient(const Ocp& ocp, const Trajectory& t, ObjectiveExtension* hook) {
   std::vector<Vec> xs(ocp.horizon() + 1), grad(ocp.horizon(), Vec(ocp.nu()));
-  ocp.rollout(t.us, xs);
-  ocp.gradient(xs, t.us, grad, hook);
+  const auto data = ocp.createData();
+  ocp.rollout(*data, t.us, xs);
+  ocp.gradient(*data, xs, t.us, grad, hook);
   return grad;
 }
 
@@ -53,7 +54,7 @@ TEST_P(IpoptPathConstraints, KktConditionsHoldAtTheConstrainedOptimum) {
   for (size_t a = 0; a < active.size(); ++a) {
     std::vector<Vec> w(N + 1, Vec::Zero(m));
     w[active[a].first][active[a].second] = 1;
-    const test::FixedWeights unit(ocp.constraints(), w);
+    test::FixedWeights unit(ocp, w);
     G.row(a) = flat(shootingGradient(ocp, t, &unit)) - grad;
   }
   const Vec nu = G.transpose().colPivHouseholderQr().solve(-grad);

@@ -36,9 +36,10 @@ mpc::Budget budget(int iterations, double tolerance, double wall_us = 0) {
 // |dJ/dU| of the single-shooting problem at the rollout of us.
 double shootingGradientNorm(mpc::Ocp& ocp, const std::vector<mpc::Vec>& us) {
   std::vector<mpc::Vec> xs(ocp.horizon() + 1), grad(ocp.horizon());
-  ocp.rollout(us, xs);
-  ocp.calcDiff(xs, us, false);
-  ocp.gradientOverCalcDiff(grad, xs);
+  const auto data = ocp.createData();
+  ocp.rollout(*data, us, xs);
+  ocp.calcDiff(*data, xs, us, false);
+  ocp.gradientOverCalcDiff(*data, grad, xs);
   double squared = 0;
   for (const auto& g : grad) squared += g.squaredNorm();
   return std::sqrt(squared);
@@ -71,7 +72,8 @@ TEST(Ipopt, ConvergesToKktToleranceWithVanishingShootingGradient) {
   EXPECT_NEAR(result.times.total(), result.elapsed_us, 1e-6 * result.elapsed_us);
   // The returned trajectory is the rollout of the returned controls.
   std::vector<mpc::Vec> xs(ocp.horizon() + 1);
-  EXPECT_EQ(ocp.rollout(trajectory.us, xs), result.cost);
+  const auto data = ocp.createData();
+  EXPECT_EQ(ocp.rollout(*data, trajectory.us, xs), result.cost);
   for (int k = 0; k <= ocp.horizon(); ++k) EXPECT_EQ(xs[k], trajectory.xs[k]) << "node " << k;
   EXPECT_LE(shootingGradientNorm(ocp, trajectory.us), 1e-6 * initial_gradient);
 }
@@ -154,9 +156,10 @@ TEST(Ipopt, BoundedOptimumSatisfiesKktWithItsBoundMultipliers) {
   ASSERT_EQ(solver.solve(ocp, trajectory, budget(500, 1e-10)).status,
             mpc::SolveStatus::Converged);
   std::vector<mpc::Vec> xs(ocp.horizon() + 1), grad(ocp.horizon());
-  ocp.rollout(trajectory.us, xs);
-  ocp.calcDiff(xs, trajectory.us, false);
-  ocp.gradientOverCalcDiff(grad, xs);
+  const auto data = ocp.createData();
+  ocp.rollout(*data, trajectory.us, xs);
+  ocp.calcDiff(*data, xs, trajectory.us, false);
+  ocp.gradientOverCalcDiff(*data, grad, xs);
   ASSERT_EQ(solver.boundMultipliers().size(), grad.size());
   int active = 0;
   for (int k = 0; k < ocp.horizon(); ++k) {
@@ -260,7 +263,8 @@ TEST(Ipopt, WallClockBudgetStopsALongHorizon) {
   EXPECT_EQ(result.status, mpc::SolveStatus::WallClock);
   EXPECT_GT(result.iterations, 0);
   std::vector<mpc::Vec> xs(ocp.horizon() + 1);
-  EXPECT_EQ(ocp.rollout(trajectory.us, xs), result.cost);
+  const auto data = ocp.createData();
+  EXPECT_EQ(ocp.rollout(*data, trajectory.us, xs), result.cost);
 }
 
 TEST(Ipopt, BadParametersThrowNamingTheKey) {

@@ -16,18 +16,19 @@ void costFd(Ocp& ocp, int k, const Vec& x, const Vec& u, Vec& lx, Vec& lu) {
   Vec x_next(ocp.nx()), xp = x, up = u;
   lx.resize(ocp.nx());
   lu.resize(ocp.nu());
+  const auto data = ocp.createData();
   for (int i = 0; i < ocp.nx(); ++i) {
     xp[i] = x[i] + h;
-    const double plus = ocp.step(k, xp, u, x_next);
+    const double plus = ocp.step(*data, k, xp, u, x_next);
     xp[i] = x[i] - h;
-    lx[i] = (plus - ocp.step(k, xp, u, x_next)) / (2 * h);
+    lx[i] = (plus - ocp.step(*data, k, xp, u, x_next)) / (2 * h);
     xp[i] = x[i];
   }
   for (int i = 0; i < ocp.nu(); ++i) {
     up[i] = u[i] + h;
-    const double plus = ocp.step(k, x, up, x_next);
+    const double plus = ocp.step(*data, k, x, up, x_next);
     up[i] = u[i] - h;
-    lu[i] = (plus - ocp.step(k, x, up, x_next)) / (2 * h);
+    lu[i] = (plus - ocp.step(*data, k, x, up, x_next)) / (2 * h);
     up[i] = u[i];
   }
 }
@@ -38,11 +39,12 @@ TEST(Ocp, CostGradientsMatchCentralDifferences) {
   for (int trial = 0; trial < 10; ++trial) {
     std::vector<Vec> xs(ocp.horizon() + 1, test::randomState(rng, ocp.dynamics().model()));
     std::vector<Vec> us(ocp.horizon(), test::randomTorque(rng, ocp.dynamics().model()));
-    ocp.calcDiff(xs, us, true);
+    const auto data = ocp.createData();
+    ocp.calcDiff(*data, xs, us, true);
     Vec lx, lu;
     costFd(ocp, 0, xs[0], us[0], lx, lu);
-    EXPECT_LT(test::relativeError(ocp.node(0).lx, lx), 1e-6);
-    EXPECT_LT(test::relativeError(ocp.node(0).lu, lu), 1e-6);
+    EXPECT_LT(test::relativeError(data->node(0).lx, lx), 1e-6);
+    EXPECT_LT(test::relativeError(data->node(0).lu, lu), 1e-6);
   }
 }
 
@@ -52,8 +54,9 @@ TEST(Ocp, GaussNewtonBlocksAreExactWhereTheCostIsQuadratic) {
   std::mt19937 rng(4);
   std::vector<Vec> xs(ocp.horizon() + 1, test::randomState(rng, ocp.dynamics().model()));
   std::vector<Vec> us(ocp.horizon(), test::randomTorque(rng, ocp.dynamics().model()));
-  ocp.calcDiff(xs, us, true);
-  const Mat luu_gn = ocp.node(0).luu, lux_gn = ocp.node(0).lux, lxx_gn = ocp.node(0).lxx;
+  const auto data = ocp.createData();
+  ocp.calcDiff(*data, xs, us, true);
+  const Mat luu_gn = data->node(0).luu, lux_gn = data->node(0).lux, lxx_gn = data->node(0).lxx;
   const double h = 1e-5;
   Mat luu(ocp.nu(), ocp.nu()), lux(ocp.nu(), ocp.nx()), lxx_vv(ocp.nu(), ocp.nu());
   const int n = ocp.nu();
@@ -67,11 +70,11 @@ TEST(Ocp, GaussNewtonBlocksAreExactWhereTheCostIsQuadratic) {
       up[0][i - ocp.nx()] += h;
       um[0][i - ocp.nx()] -= h;
     }
-    ocp.calcDiff(xp, up, false);
-    const Vec lu_p = ocp.node(0).lu, lx_p = ocp.node(0).lx;
-    ocp.calcDiff(xm, um, false);
-    const Vec dlu = (lu_p - ocp.node(0).lu) / (2 * h);
-    const Vec dlx = (lx_p - ocp.node(0).lx) / (2 * h);
+    ocp.calcDiff(*data, xp, up, false);
+    const Vec lu_p = data->node(0).lu, lx_p = data->node(0).lx;
+    ocp.calcDiff(*data, xm, um, false);
+    const Vec dlu = (lu_p - data->node(0).lu) / (2 * h);
+    const Vec dlx = (lx_p - data->node(0).lx) / (2 * h);
     if (i < ocp.nx()) lux.col(i) = dlu;
     else luu.col(i - ocp.nx()) = dlu;
     if (i >= n && i < 2 * n) lxx_vv.col(i - n) = dlx.tail(n);
@@ -90,7 +93,8 @@ struct Rolled {
     t = test::gravityGuess(ocp);
     std::mt19937 rng(5);
     for (Vec& u : t.us) u += 0.1 * test::randomTorque(rng, ocp.dynamics().model());
-    ocp.rollout(t.us, t.xs);
+    const auto data = ocp.createData();
+    ocp.rollout(*data, t.us, t.xs);
   }
   Ocp ocp;
   Trajectory t;
@@ -98,9 +102,10 @@ struct Rolled {
 
 std::vector<Vec> calcDiffGradient(Ocp& ocp, const std::vector<Vec>& xs,
                                   const std::vector<Vec>& us) {
-  ocp.calcDiff(xs, us, false);
+  const auto data = ocp.createData();
+  ocp.calcDiff(*data, xs, us, false);
   std::vector<Vec> grad(ocp.horizon(), Vec(ocp.nu()));
-  ocp.gradientOverCalcDiff(grad, xs);
+  ocp.gradientOverCalcDiff(*data, grad, xs);
   return grad;
 }
 
@@ -116,13 +121,14 @@ Vec rolledOutCostGradientFd(Ocp& ocp, const std::vector<Vec>& us) {
   const double h = 1e-5;
   std::vector<Vec> xs(ocp.horizon() + 1);
   std::vector<Vec> fd(ocp.horizon(), Vec(ocp.nu()));
+  const auto data = ocp.createData();
   for (int k = 0; k < ocp.horizon(); ++k)
     for (int i = 0; i < ocp.nu(); ++i) {
       auto perturbed = us;
       perturbed[k][i] += h;
-      const double plus = ocp.rollout(perturbed, xs);
+      const double plus = ocp.rollout(*data, perturbed, xs);
       perturbed[k][i] -= 2 * h;
-      fd[k][i] = (plus - ocp.rollout(perturbed, xs)) / (2 * h);
+      fd[k][i] = (plus - ocp.rollout(*data, perturbed, xs)) / (2 * h);
     }
   return stacked(fd);
 }
@@ -131,10 +137,11 @@ Vec rolledOutCostGradientFd(Ocp& ocp, const std::vector<Vec>& us) {
 void expectAdjointGradientsMatchFiniteDifferences(Ocp& ocp, const std::vector<Vec>& us,
                                                   const std::string& provider,
                                                   const std::string& what) {
+  const auto data = ocp.createData();
   std::vector<Vec> xs(ocp.horizon() + 1);
-  ocp.rollout(us, xs);
+  ocp.rollout(*data, us, xs);
   std::vector<Vec> products(ocp.horizon(), Vec(ocp.nu()));
-  ocp.gradient(xs, us, products);
+  ocp.gradient(*data, xs, us, products);
   const std::vector<Vec> jacobians = calcDiffGradient(ocp, xs, us);
   const Vec fd = rolledOutCostGradientFd(ocp, us);
   // mujoco-fd's forward differences carry O(eps) error into the adjoint.
@@ -199,11 +206,11 @@ TEST(Ocp, AdjointGradientsWithTheOrientationTermMatchFiniteDifferences) {
         std::shared_ptr<const DynamicsProvider> dynamics = makeDynamicsProvider(provider, arm);
         Ocp ocp(dynamics, test::paperSettings(*dynamics, w, 10, 0.02));
         const Term<EeOrientation> orientation = *ocp.term<EeOrientation>();
-        const Eigen::Quaterniond start = ocp.termData(orientation, 0).reference();
+        const Eigen::Quaterniond start = ocp.termParams(orientation, 0).reference();
         for (int k = 0; k <= ocp.horizon(); ++k) {
           test::setTarget(ocp, k, test::circleTarget(2.0 + k * 0.02));
           const Eigen::AngleAxisd turn(0.2 + 0.1 * k, Eigen::Vector3d(1, -2, 0.5).normalized());
-          ocp.termData(orientation, k).setReference(start * Eigen::Quaterniond(turn));
+          ocp.termParams(orientation, k).setReference(start * Eigen::Quaterniond(turn));
         }
         Trajectory t = test::gravityGuess(ocp);
         std::mt19937 rng(9);
@@ -221,18 +228,19 @@ TEST(Ocp, ProductGradientMatchesTheCalcDiffGradient) {
     Rolled r(provider);
     Ocp& ocp = r.ocp;
     std::vector<Vec> grad(ocp.horizon(), Vec(ocp.nu()));
-    const double norm = ocp.gradient(r.t.xs, r.t.us, grad);
+    const auto data = ocp.createData();
+    const double norm = ocp.gradient(*data, r.t.xs, r.t.us, grad);
     const Vec expected = stacked(calcDiffGradient(ocp, r.t.xs, r.t.us));
     EXPECT_LT(test::relativeError(stacked(grad), expected), 1e-10) << provider;
     EXPECT_NEAR(norm, expected.norm(), 1e-10 * expected.norm()) << provider;
 
     // Not a rollout: each node at its own random state, the nodes' data still
     // at the trajectory's.
-    ocp.rollout(r.t.us, r.t.xs);
+    ocp.rollout(*data, r.t.us, r.t.xs);
     std::mt19937 rng(8);
     std::vector<Vec> xs = r.t.xs;
     for (Vec& x : xs) x = test::randomState(rng, ocp.dynamics().model());
-    ocp.gradient(xs, r.t.us, grad);
+    ocp.gradient(*data, xs, r.t.us, grad);
     EXPECT_LT(test::relativeError(stacked(grad), stacked(calcDiffGradient(ocp, xs, r.t.us))),
               1e-10)
         << provider;
@@ -243,15 +251,16 @@ TEST(Ocp, GradientOrCostDerivativesBeforeCalcDiffIsALogicError) {
   Ocp ocp = test::paperOcp();
   std::vector<Vec> grad(ocp.horizon(), Vec(ocp.nu()));
   Trajectory t = test::gravityGuess(ocp);
-  EXPECT_THROW(ocp.gradientOverCalcDiff(grad, t.xs), std::logic_error);
-  EXPECT_THROW(ocp.costDerivatives(0, t.xs[0], t.us[0], true), std::logic_error);
+  const auto data = ocp.createData();
+  EXPECT_THROW(ocp.gradientOverCalcDiff(*data, grad, t.xs), std::logic_error);
+  EXPECT_THROW(ocp.costDerivatives(*data, 0, t.xs[0], t.us[0], true), std::logic_error);
   // The product gradient overwrites the lx and lu gradientOverCalcDiff would read.
-  ocp.rollout(t.us, t.xs);
-  ocp.calcDiff(t.xs, t.us, false);
-  ocp.costDerivatives(0, t.xs[0], t.us[0], true);
-  ocp.gradient(t.xs, t.us, grad);
-  EXPECT_THROW(ocp.gradientOverCalcDiff(grad, t.xs), std::logic_error);
-  EXPECT_THROW(ocp.costDerivatives(0, t.xs[0], t.us[0], true), std::logic_error);
+  ocp.rollout(*data, t.us, t.xs);
+  ocp.calcDiff(*data, t.xs, t.us, false);
+  ocp.costDerivatives(*data, 0, t.xs[0], t.us[0], true);
+  ocp.gradient(*data, t.xs, t.us, grad);
+  EXPECT_THROW(ocp.gradientOverCalcDiff(*data, grad, t.xs), std::logic_error);
+  EXPECT_THROW(ocp.costDerivatives(*data, 0, t.xs[0], t.us[0], true), std::logic_error);
 }
 
 TEST(Ocp, NonFiniteInitialStateIsRejected) {
@@ -278,15 +287,16 @@ TEST(Ocp, BadSettingsNameTheKey) {
 TEST(Ocp, ZeroTrackingWeightLeavesOnlyRegularisation) {
   Ocp ocp = test::paperOcp();
   const Vec x0 = ocp.initialState();
-  const Vec g = ocp.gravity(x0.head(ocp.nu()));
+  const auto data = ocp.createData();
+  const Vec g = ocp.gravity(*data, x0.head(ocp.nu()));
   const int tracking = ocp.term("ee_tracking")->index;
   const int state = ocp.term("state_reg")->index, torque = ocp.term("torque_reg")->index;
   test::setTarget(ocp, 0, test::circleTarget(2.5));
-  const TermValues on = ocp.runningTerms(x0, g);
+  const TermValues on = ocp.runningTerms(*data, x0, g);
   ocp.setWeight(TermId{tracking}, 0, ocp.weight(TermId{tracking}, 0) / 2);
-  const TermValues half = ocp.runningTerms(x0, g);
+  const TermValues half = ocp.runningTerms(*data, x0, g);
   ocp.setWeight(TermId{tracking}, 0, 0);
-  const TermValues off = ocp.runningTerms(x0, g);
+  const TermValues off = ocp.runningTerms(*data, x0, g);
   EXPECT_GT(on[tracking], 0);
   EXPECT_DOUBLE_EQ(half[tracking], on[tracking] / 2);
   EXPECT_EQ(off[tracking], 0);
@@ -309,9 +319,10 @@ Ocp withOrientation(double weight) {
 TEST(Ocp, TheOrientationTermIsOffByDefaultAndItsRotationComputedOnlyWhereItIsOn) {
   Ocp plain = test::paperOcp();
   EXPECT_FALSE(plain.term<EeOrientation>());
+  const auto plain_data = plain.createData();
   for (int k = 0; k <= plain.horizon(); ++k) {
-    ASSERT_EQ(plain.node(k).dyn->frameCount(), 1) << "node " << k;
-    EXPECT_FALSE(plain.node(k).dyn->frame(0).rotation) << "node " << k;
+    ASSERT_EQ(plain_data->node(k).dyn->frameCount(), 1) << "node " << k;
+    EXPECT_FALSE(plain_data->node(k).dyn->frame(0).rotation) << "node " << k;
   }
   Ocp ocp = withOrientation(1.5);
   const Term<EeOrientation> orientation = *ocp.term<EeOrientation>();
@@ -320,12 +331,16 @@ TEST(Ocp, TheOrientationTermIsOffByDefaultAndItsRotationComputedOnlyWhereItIsOn)
     if (k != 2) ocp.setWeight(orientation, k, 0);
   }
   // The tracking and the orientation term read one frame, the ee site's.
+  const auto data = ocp.createData();
   for (int k = 0; k <= ocp.horizon(); ++k) {
-    ASSERT_EQ(ocp.node(k).dyn->frameCount(), 1) << "node " << k;
-    EXPECT_EQ(ocp.node(k).dyn->frame(0).rotation, k == 2) << "node " << k;
+    ASSERT_EQ(data->node(k).dyn->frameCount(), 1) << "node " << k;
+    EXPECT_EQ(data->node(k).dyn->frame(0).rotation, k == 2) << "node " << k;
   }
+  // A data made before the change follows it at its next pass.
   ocp.setWeight(orientation, 2, 0);
-  EXPECT_FALSE(ocp.node(2).dyn->frame(0).rotation);
+  Trajectory t = test::gravityGuess(ocp);
+  ocp.rollout(*data, t.us, t.xs);
+  EXPECT_FALSE(data->node(2).dyn->frame(0).rotation);
 }
 
 // Terms on two sites, the elbow's and the ee site's: a node holds a frame
@@ -352,7 +367,8 @@ TEST(Ocp, TermsOnTwoSitesShareAFramePerSiteAndTheirGradientsMatchFiniteDifferenc
   Ocp ocp(dynamics, s);
   const int elbow = mj_name2id(test::arm()->mj(), mjOBJ_SITE, "elbow");
   for (int k = 0; k <= ocp.horizon(); ++k) {
-    const DynamicsData& d = *ocp.node(k).dyn;
+    const auto data = ocp.createData();
+    const DynamicsData& d = *data->node(k).dyn;
     ASSERT_EQ(d.frameCount(), 2) << "node " << k;
     EXPECT_EQ(d.frame(0).site, elbow);
     EXPECT_FALSE(d.frame(0).rotation);
@@ -363,7 +379,7 @@ TEST(Ocp, TermsOnTwoSitesShareAFramePerSiteAndTheirGradientsMatchFiniteDifferenc
   const Term<EePosition> hand{{*ocp.term("hand")}};
   for (int k = 0; k <= ocp.horizon(); ++k) {
     test::setTarget(ocp, k, Eigen::Vector3d(0.3, 0.1, 0.6));
-    ocp.termData(hand, k).target = test::circleTarget(2.0 + k * 0.02);
+    ocp.termParams(hand, k).target = test::circleTarget(2.0 + k * 0.02);
   }
   Trajectory t = test::gravityGuess(ocp);
   std::mt19937 rng(4);
@@ -371,7 +387,8 @@ TEST(Ocp, TermsOnTwoSitesShareAFramePerSiteAndTheirGradientsMatchFiniteDifferenc
   expectAdjointGradientsMatchFiniteDifferences(ocp, t.us, "analytic", "the whole list");
   for (const char* other : {"state_reg", "hand", "ee_orientation"})
     for (int k = 0; k <= ocp.horizon(); ++k) ocp.setWeight(*ocp.term(other), k, 0);
-  EXPECT_FALSE(ocp.node(0).dyn->frame(1).rotation);
+  const auto data = ocp.createData();
+  EXPECT_FALSE(data->node(0).dyn->frame(1).rotation);
   expectAdjointGradientsMatchFiniteDifferences(ocp, t.us, "analytic", "the elbow's term alone");
 }
 
@@ -381,17 +398,19 @@ TEST(Ocp, OrientationReferenceDefaultsToTheSitesAtXRef) {
   Ocp ocp = withOrientation(3);
   const Term<EeOrientation> orientation = *ocp.term<EeOrientation>();
   const Vec x_ref = ocp.settings().x_ref;
-  const Vec g = ocp.gravity(x_ref.head(ocp.nu()));
-  EXPECT_NEAR(ocp.runningTerms(x_ref, g)[orientation.index], 0, 1e-28);
+  const auto data = ocp.createData();
+  const Vec g = ocp.gravity(*data, x_ref.head(ocp.nu()));
+  EXPECT_NEAR(ocp.runningTerms(*data, x_ref, g)[orientation.index], 0, 1e-28);
   const Eigen::AngleAxisd about_z(0.4, Eigen::Vector3d::UnitZ());
   const Eigen::Quaterniond turned =
-      ocp.termData(orientation, 0).reference() * Eigen::Quaterniond(about_z);
-  ocp.termData(orientation, 0).setReference(Eigen::Quaterniond(2 * turned.coeffs()));  // normalised
-  EXPECT_NEAR(ocp.termData(orientation, 0).reference().norm(), 1, 1e-15);
-  EXPECT_NEAR(ocp.runningTerms(x_ref, g)[orientation.index], 0.5 * 3 * 0.4 * 0.4, 1e-12);
-  EXPECT_THROW(ocp.termData(orientation, 0).setReference(Eigen::Quaterniond(0, 0, 0, 0)),
+      ocp.termParams(orientation, 0).reference() * Eigen::Quaterniond(about_z);
+  // Normalised by setReference.
+  ocp.termParams(orientation, 0).setReference(Eigen::Quaterniond(2 * turned.coeffs()));
+  EXPECT_NEAR(ocp.termParams(orientation, 0).reference().norm(), 1, 1e-15);
+  EXPECT_NEAR(ocp.runningTerms(*data, x_ref, g)[orientation.index], 0.5 * 3 * 0.4 * 0.4, 1e-12);
+  EXPECT_THROW(ocp.termParams(orientation, 0).setReference(Eigen::Quaterniond(0, 0, 0, 0)),
                std::invalid_argument);
-  EXPECT_THROW(ocp.termData(orientation, ocp.horizon() + 1), std::invalid_argument);
+  EXPECT_THROW(ocp.termParams(orientation, ocp.horizon() + 1), std::invalid_argument);
 }
 
 TEST(Ocp, TermsAreReweightedPerNodeAndTheTorqueTermHasNoTerminalPart) {
@@ -403,12 +422,13 @@ TEST(Ocp, TermsAreReweightedPerNodeAndTheTorqueTermHasNoTerminalPart) {
   const TermId state = *ocp.term("state_reg"), torque = *ocp.term("torque_reg");
   const int tracking = ocp.term("ee_tracking")->index;
   const Vec x = ocp.initialState();
-  Vec u = ocp.gravity(x.head(ocp.nu()));
+  const auto data = ocp.createData();
+  Vec u = ocp.gravity(*data, x.head(ocp.nu()));
   u[0] += 1;
-  const TermValues before = ocp.runningTerms(x, u);
+  const TermValues before = ocp.runningTerms(*data, x, u);
   ocp.setWeight(torque, 0, 2 * ocp.weight(torque, 0));
   ocp.setWeight(state, 0, 0);
-  const TermValues after = ocp.runningTerms(x, u);
+  const TermValues after = ocp.runningTerms(*data, x, u);
   EXPECT_DOUBLE_EQ(after[torque.index], 2 * before[torque.index]);
   EXPECT_EQ(after[state.index], 0);
   EXPECT_EQ(after[tracking], before[tracking]);

@@ -101,7 +101,7 @@ TEST(Scenario, TrajectoryOrientationsBecomeTheNodesOrientationReferences) {
   Ocp ocp(c.dynamics, c.ocp);
   const int N = ocp.horizon();
   const Term<EeOrientation> orientation = *ocp.term<EeOrientation>();
-  auto reference = [&](int k) { return ocp.termData(orientation, k).reference(); };
+  auto reference = [&](int k) { return ocp.termParams(orientation, k).reference(); };
   auto expectReference = [&](int k, const Eigen::Quaterniond& q) {
     EXPECT_LT(reference(k).angularDistance(q), 1e-12) << "node " << k;
   };
@@ -122,12 +122,13 @@ TEST(Scenario, TheRecordedRunningCostFollowsTheCyclesPhase) {
   Ocp ocp = distinctWeightsOcp();
   const TaskConfig task = paperTask();
   const Vec x = ocp.initialState();
-  const Vec u = ocp.gravity(x.head(ocp.nu()));
+  const auto data = ocp.createData();
+  const Vec u = ocp.gravity(*data, x.head(ocp.nu()));
   const int tracking = ocp.term<EePosition>()->index;
   setNodeTargets(ocp, task, 1.999);
-  const double reaching = ocp.runningTerms(x, u)[tracking];
+  const double reaching = ocp.runningTerms(*data, x, u)[tracking];
   setNodeTargets(ocp, task, 2.0);
-  const double following = ocp.runningTerms(x, u)[tracking];
+  const double following = ocp.runningTerms(*data, x, u)[tracking];
   EXPECT_GT(reaching, 0);
   EXPECT_DOUBLE_EQ(following, 30 * reaching);
 }

@@ -31,10 +31,10 @@ inline Eigen::Vector3d circleTarget(double t) {
 
 // The tracking term's target at node k.
 inline void setTarget(Ocp& ocp, int k, const Eigen::Vector3d& p) {
-  ocp.termData(*ocp.term<EePosition>(), k).target = p;
+  ocp.termParams(*ocp.term<EePosition>(), k).target = p;
 }
 inline const Eigen::Vector3d& target(const Ocp& ocp, int k) {
-  return ocp.termData(*ocp.term<EePosition>(), k).target;
+  return ocp.termParams(*ocp.term<EePosition>(), k).target;
 }
 
 // The paper's OCP with these weights on a 7-dof arm, x_ref = (q0, 0).
@@ -60,6 +60,18 @@ inline Ocp paperOcp(const std::string& provider = "analytic", int horizon = 5,
   return ocp;
 }
 
+// A residual's data evaluated on dyn (its frames registered there) with
+// parameters of its own, as an OcpData's node holds it.
+struct ResidualOnNode {
+  ResidualOnNode(const Residual& r, DynamicsData& dyn)
+      : params(r.createParams()), data(r.createData()) {
+    data->frames = r.addFrames(dyn);
+    data->params = params.get();
+  }
+  std::unique_ptr<ResidualParams> params;
+  std::unique_ptr<ResidualData> data;
+};
+
 // A provider's data with one frame, index 0: the model's ee site's.
 inline std::unique_ptr<DynamicsData> eeData(const DynamicsProvider& provider,
                                             bool rotation = false) {
@@ -68,8 +80,9 @@ inline std::unique_ptr<DynamicsData> eeData(const DynamicsProvider& provider,
   return d;
 }
 
-inline Trajectory gravityGuess(Ocp& ocp) {
-  return Trajectory::constant(ocp, ocp.gravity(ocp.initialState().head(ocp.nu())));
+inline Trajectory gravityGuess(const Ocp& ocp) {
+  const auto data = ocp.createData();
+  return Trajectory::constant(ocp, ocp.gravity(*data, ocp.initialState().head(ocp.nu())));
 }
 
 // A state inside the joint ranges with moderate velocities.

@@ -28,9 +28,8 @@ void expectDerivativesMatch(const TermType& type, const std::string& model) {
   const auto residual = type.make(keys, {*provider, x_ref, 0.04, state_w, none});
   const std::string what = std::string(type.name) + " on " + model;
   auto dyn = provider->createData(), moved = provider->createData();
-  auto data = residual->createData(), moved_data = residual->createData();
-  residual->addFrames(*data, *dyn);
-  residual->addFrames(*moved_data, *moved);
+  test::ResidualOnNode on(*residual, *dyn), moved_on(*residual, *moved);
+  ResidualData *data = on.data.get(), *moved_data = moved_on.data.get();
   const int m = residual->size();
   const double h = 1e-6, c = 0.7;
   for (int trial = 0; trial < 5; ++trial) {

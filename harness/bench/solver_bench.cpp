@@ -34,10 +34,12 @@ struct PaperProblem {
                            "ocp.dt_s=" + std::to_string(kLookAhead_s / horizon)})),
         problem(openLoopProblem(config)),
         ocp(problem.ocp),
+        data(ocp.createData()),
         guess(problem.guess) {}
   Config config;
   OpenLoopProblem problem;
-  Ocp& ocp;
+  const Ocp& ocp;
+  std::unique_ptr<OcpData> data;  // the passes' (a solver has its own)
   Trajectory& guess;
 };
 
@@ -85,17 +87,18 @@ void iteration(benchmark::State& state, const std::string& name, int horizon) {
 
 void rollout(benchmark::State& state, int horizon) {
   PaperProblem problem(horizon);
-  for (auto _ : state)
-    benchmark::DoNotOptimize(problem.ocp.rollout(problem.guess.us, problem.guess.xs));
+  Trajectory& t = problem.guess;
+  for (auto _ : state) benchmark::DoNotOptimize(problem.ocp.rollout(*problem.data, t.us, t.xs));
 }
 
 void costDerivatives(benchmark::State& state) {
   PaperProblem problem(5);
-  Ocp& ocp = problem.ocp;
-  ocp.calcDiff(problem.guess.xs, problem.guess.us, true);
+  const Ocp& ocp = problem.ocp;
+  OcpData& data = *problem.data;
+  ocp.calcDiff(data, problem.guess.xs, problem.guess.us, true);
   for (auto _ : state) {
-    ocp.costDerivatives(0, problem.guess.xs[0], problem.guess.us[0], true);
-    benchmark::DoNotOptimize(ocp.node(0).lxx.data());
+    ocp.costDerivatives(data, 0, problem.guess.xs[0], problem.guess.us[0], true);
+    benchmark::DoNotOptimize(data.node(0).lxx.data());
   }
 }
 

@@ -161,7 +161,9 @@ class Loop {
         u_(nv_),
         lower_(c.arm->torqueLower()),
         upper_(c.arm->torqueUpper()),
-        plant_state_(controller_.ocp().createData()),
+        plant_state_(controller_.ocp().createDynamicsData()),
+        plant_constraints_(controller_.ocp().constraints().createData(
+            controller_.ocp().familyFrames())),
         progress_(request.progress, request.label, c.duration_s) {
     // The plant's ids of the frames' sites (config.cpp checks it has them).
     const mjModel* ocp_model = c.arm->mj();
@@ -322,7 +324,7 @@ class Loop {
     for (int f = 0; f < plant_state_->frameCount(); ++f)
       plant_state_->frame(f).pos =
           Eigen::Map<const Eigen::Vector3d>(plant_->site_xpos + 3 * plant_sites_[f]);
-    constraints.calc(*plant_state_, x_, g_);
+    constraints.calc(*plant_constraints_, *plant_state_, x_, g_);
     for (const ConstraintSet::Family& f : constraints.families())
       sim_.violations.push_back(violation(g_, f.row, f.residual->size()));
   }
@@ -346,6 +348,7 @@ class Loop {
   const Vec &lower_, &upper_;  // the motors' limits
   const std::unique_ptr<DynamicsData> plant_state_;  // for the constraints at the plant's state
   std::vector<int> plant_sites_;                     // per frame of plant_state_
+  const std::unique_ptr<ConstraintSet::Data> plant_constraints_;  // the families' scratch there
   Vec g_;
   Progress progress_;
   Simulation sim_;

@@ -13,6 +13,7 @@ Controller::Controller(const Config& c, const SolverConfig& solver)
     : task_(c.task),
       solver_config_(solver),
       ocp_(c.dynamics, c.ocp),
+      scoring_(ocp_.createData()),
       solver_(makeSolver(solver.name, solver.params)) {
   // The budget of a cycle's solve and its deadline per mode (configs/README.md,
   // deadlines): iterations are never late in effect (the deadline, the cycle,
@@ -36,7 +37,7 @@ Controller::Controller(const Config& c, const SolverConfig& solver)
 const SolveResult* Controller::reset(const VecRef& x0) {
   ocp_.setInitialState(x0);
   setNodeTargets(ocp_, task_, 0.0);
-  trajectory_ = Trajectory::constant(ocp_, ocp_.gravity(x0.head(ocp_.nu())));
+  trajectory_ = Trajectory::constant(ocp_, ocp_.gravity(*scoring_, x0.head(ocp_.nu())));
   solver_->reset();
   result_ = nullptr;
   started_ = true;
@@ -106,7 +107,7 @@ double Controller::solveUs() const {
 }
 
 TermValues Controller::runningCost(const VecRef& x, const VecRef& u) {
-  return ocp_.runningTerms(x, u);
+  return ocp_.runningTerms(*scoring_, x, u);
 }
 
 void Controller::deliver() {

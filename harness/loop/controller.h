@@ -91,6 +91,7 @@ class Controller {
   const TaskConfig task_;
   const SolverConfig solver_config_;
   Ocp ocp_;
+  std::unique_ptr<OcpData> scoring_;  // the controller's own: g(q0) and the running cost
   std::unique_ptr<Solver> solver_;
   Trajectory trajectory_;
   Budget budget_;

@@ -18,8 +18,9 @@ OpenLoopProblem openLoopProblem(const Config& c) {
   x0.head(p.ocp.nu()) = c.initial_q;
   p.ocp.setInitialState(x0);
   setNodeTargets(p.ocp, c.task, p.t0_s);
-  p.guess = Trajectory::constant(p.ocp, p.ocp.gravity(c.initial_q));
-  p.ocp.rollout(p.guess.us, p.guess.xs);
+  const std::unique_ptr<OcpData> data = p.ocp.createData();
+  p.guess = Trajectory::constant(p.ocp, p.ocp.gravity(*data, c.initial_q));
+  p.ocp.rollout(*data, p.guess.us, p.guess.xs);
   return p;
 }
 

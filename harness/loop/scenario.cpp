@@ -49,13 +49,13 @@ void setNodeTargets(Ocp& ocp, const TaskConfig& task, double t) {
     const bool tracking = t_k && trackingPhase(task, *t_k);
     if (position) {
       const Cost& term = ocp.costs()[position->index];
-      ocp.termData(*position, k).target = t_k ? targetAt(task, *t_k) : task.motion->position(0);
+      ocp.termParams(*position, k).target = t_k ? targetAt(task, *t_k) : task.motion->position(0);
       ocp.setWeight(*position, k,
                     tracking ? term.weight(k == N)
                              : ocp.residual(*position).reachingWeight(k == N));
     }
     if (orientation)
-      ocp.termData(*orientation, k)
+      ocp.termParams(*orientation, k)
           .setReference(task.motion->orientation(tracking ? *t_k - task.start_s : 0.0));
   }
 }

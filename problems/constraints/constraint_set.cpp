@@ -61,8 +61,7 @@ nlohmann::json toJson(const std::vector<ConstraintFamily>& families) {
   return j;
 }
 
-ConstraintSet::ConstraintSet(const std::vector<ConstraintFamily>& families, int nv)
-    : products_(std::make_unique<CostDerivatives>(2 * nv, nv)) {
+ConstraintSet::ConstraintSet(const std::vector<ConstraintFamily>& families, int nv) : nv_(nv) {
   size_t next_type = 0;
   const auto& types = constraintTypes().entries();
   for (const ConstraintFamily& f : families) {
@@ -74,45 +73,60 @@ ConstraintSet::ConstraintSet(const std::vector<ConstraintFamily>& families, int 
     if (const auto* bounds = dynamic_cast<const StateBounds*>(f.residual.get()))
       if (bounds->nv() != nv)
         throw std::invalid_argument(key + ": needs nv = " + std::to_string(nv) + " bounds");
-    const int rows = f.residual->size();
-    auto scratch = std::make_unique<Scratch>(
-        Scratch{f.residual->createData(), Mat::Zero(rows, 2 * nv), Mat::Zero(rows, nv)});
-    families_.push_back({f.name, f.residual, dim_, std::move(scratch)});
-    dim_ += rows;
+    families_.push_back({f.name, f.residual, dim_});
+    dim_ += f.residual->size();
   }
 }
 
-void ConstraintSet::addFrames(DynamicsData& d) const {
-  for (const Family& f : families_) f.residual->addFrames(*f.scratch->data, d);
+std::vector<std::vector<int>> ConstraintSet::addFrames(DynamicsData& d) const {
+  std::vector<std::vector<int>> frames;
+  for (const Family& f : families_) frames.push_back(f.residual->addFrames(d));
+  return frames;
+}
+
+std::unique_ptr<ConstraintSet::Data> ConstraintSet::createData(
+    const std::vector<std::vector<int>>& frames) const {
+  auto data = std::make_unique<Data>(2 * nv_, nv_);
+  for (size_t i = 0; i < families_.size(); ++i) {
+    const Residual& r = *families_[i].residual;
+    data->families.push_back(r.createData());
+    data->families.back()->frames = frames[i];
+    data->rx.push_back(Mat::Zero(r.size(), 2 * nv_));
+    data->ru.push_back(Mat::Zero(r.size(), nv_));
+  }
+  return data;
 }
 
 // The families need no u (dg/du = 0): an empty one, as at the terminal node.
-void ConstraintSet::calc(const DynamicsData& d, const VecRef& x, VecOut g) const {
+void ConstraintSet::calc(Data& data, const DynamicsData& d, const VecRef& x, VecOut g) const {
   const VecRef u = x.head(0);
-  for (const Family& f : families_) {
-    ResidualData& data = *f.scratch->data;
-    f.residual->calc(data, {x, u, d});
-    g.segment(f.row, f.residual->size()) = data.r;
+  for (size_t i = 0; i < families_.size(); ++i) {
+    const Family& f = families_[i];
+    ResidualData& r = *data.families[i];
+    f.residual->calc(r, {x, u, d});
+    g.segment(f.row, f.residual->size()) = r.r;
   }
 }
 
-void ConstraintSet::addJacobianTransposeTimes(const DynamicsData& d, const VecRef& x,
+void ConstraintSet::addJacobianTransposeTimes(Data& data, const DynamicsData& d, const VecRef& x,
                                               const VecRef& w, VecOut lx) const {
   const VecRef u = x.head(0);
-  for (const Family& f : families_) {
-    products_->lx.setZero();
-    f.residual->addVjp(*f.scratch->data, {x, u, d}, 1.0, w.segment(f.row, f.residual->size()),
-                       *products_);
-    lx += products_->lx;
+  for (size_t i = 0; i < families_.size(); ++i) {
+    const Family& f = families_[i];
+    data.products.lx.setZero();
+    f.residual->addVjp(*data.families[i], {x, u, d}, 1.0, w.segment(f.row, f.residual->size()),
+                       data.products);
+    lx += data.products.lx;
   }
 }
 
-void ConstraintSet::jacobian(const DynamicsData& d, const VecRef& x, MatOut gx) const {
+void ConstraintSet::jacobian(Data& data, const DynamicsData& d, const VecRef& x,
+                             MatOut gx) const {
   const VecRef u = x.head(0);
-  for (const Family& f : families_) {
-    Scratch& s = *f.scratch;
-    f.residual->jacobians(*s.data, {x, u, d}, s.rx, s.ru);
-    gx.middleRows(f.row, f.residual->size()) = s.rx;
+  for (size_t i = 0; i < families_.size(); ++i) {
+    const Family& f = families_[i];
+    f.residual->jacobians(*data.families[i], {x, u, d}, data.rx[i], data.ru[i]);
+    gx.middleRows(f.row, f.residual->size()) = data.rx[i];
   }
 }
 

@@ -61,17 +61,18 @@ nlohmann::json toJson(const std::vector<ConstraintFamily>& families);
 
 class ConstraintSet {
  public:
-  // What the calls below write (they are const: the set is part of the
-  // OCP's definition), allocated once.
-  struct Scratch {
-    std::unique_ptr<ResidualData> data;
-    Mat rx, ru;  // the residual's dense Jacobians
-  };
   struct Family {
     std::string name;
     std::shared_ptr<const Residual> residual;
     int row;  // its first row in g
-    std::unique_ptr<Scratch> scratch;
+  };
+  // What the calls below write, an evaluator's own (a solver's, the loop's):
+  // each family's residual data and dense Jacobians, allocated once.
+  struct Data {
+    Data(int nx, int nu) : products(nx, nu) {}
+    std::vector<std::unique_ptr<ResidualData>> families;
+    std::vector<Mat> rx, ru;
+    CostDerivatives products;  // addVjp's, for lx
   };
 
   // families in the registry's order, each at most once; throws
@@ -83,22 +84,24 @@ class ConstraintSet {
   bool empty() const { return dim_ == 0; }
   const std::vector<Family>& families() const { return families_; }
 
-  // Registers the families' sites as frames of d, where the calls below
-  // evaluate them. Their scratch records the indices, so every d they are
-  // evaluated on registers the same frames in the same order first.
-  void addFrames(DynamicsData& d) const;
+  // Registers the families' sites as frames of d and returns each family's
+  // frames there (Residual::addFrames). Every DynamicsData the calls below
+  // evaluate on registers the same frames in the same order.
+  std::vector<std::vector<int>> addFrames(DynamicsData& d) const;
+  // Data for DynamicsData whose frames addFrames gave.
+  std::unique_ptr<Data> createData(const std::vector<std::vector<int>>& frames) const;
   // g(x) into g (dim() entries); d holds its frames' pos at x's q.
-  void calc(const DynamicsData& d, const VecRef& x, VecOut g) const;
+  void calc(Data& data, const DynamicsData& d, const VecRef& x, VecOut g) const;
   // lx += (dg/dx)^T w (w: dim() entries); d holds its frames' jac at x's q.
-  void addJacobianTransposeTimes(const DynamicsData& d, const VecRef& x, const VecRef& w,
-                                 VecOut lx) const;
+  void addJacobianTransposeTimes(Data& data, const DynamicsData& d, const VecRef& x,
+                                 const VecRef& w, VecOut lx) const;
   // dg/dx into gx (dim() x nx); d holds its frames' jac at x's q.
-  void jacobian(const DynamicsData& d, const VecRef& x, MatOut gx) const;
+  void jacobian(Data& data, const DynamicsData& d, const VecRef& x, MatOut gx) const;
 
  private:
   std::vector<Family> families_;
+  int nv_;
   int dim_ = 0;
-  std::unique_ptr<CostDerivatives> products_;  // addVjp's, for lx
 };
 
 // max(0, max_i g_i) over rows [row, row + n) of g: how far a state is outside

@@ -31,30 +31,27 @@ Cost::Cost(std::string type, std::string name, std::shared_ptr<const Residual> r
                                 ".terminal_weight: the term has no terminal part (it needs u)");
 }
 
-CostData Cost::createData(bool terminal) const {
-  return {terminal ? terminal_weight_ : running_weight_, residual_->createData()};
-}
-
-double Cost::value(CostData& d, const NodePoint& p) const {
-  residual_->calc(*d.residual, p);
-  const Vec& r = d.residual->r;
+double Cost::value(double weight, ResidualData& d, const NodePoint& p) const {
+  residual_->calc(d, p);
+  const Vec& r = d.r;
   // A 3-vector (the end-effector residuals) takes Eigen's fixed-size,
   // unrolled sum, as the residuals' products with it do: faster, and the sum
   // in the order the OCP had before its terms became a list.
   const double squared =
       r.size() == 3 ? Eigen::Map<const Eigen::Vector3d>(r.data()).squaredNorm() : r.squaredNorm();
-  return 0.5 * d.weight * squared;
+  return 0.5 * weight * squared;
 }
 
-void Cost::addGradient(CostData& d, const NodePoint& p, double scale, CostDerivatives& out) const {
-  residual_->calc(*d.residual, p);
+void Cost::addGradient(double weight, ResidualData& d, const NodePoint& p, double scale,
+                       CostDerivatives& out) const {
+  residual_->calc(d, p);
   // The quadratic activation's gradient is r itself.
-  residual_->addVjp(*d.residual, p, scale * d.weight, d.residual->r, out);
+  residual_->addVjp(d, p, scale * weight, d.r, out);
 }
 
-void Cost::addGaussNewton(CostData& d, const NodePoint& p, double scale,
+void Cost::addGaussNewton(double weight, ResidualData& d, const NodePoint& p, double scale,
                           CostDerivatives& out) const {
-  residual_->addGaussNewton(*d.residual, p, scale * d.weight, out);
+  residual_->addGaussNewton(d, p, scale * weight, out);
 }
 
 }  // namespace mpc

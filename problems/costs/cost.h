@@ -17,13 +17,6 @@ namespace mpc {
 // >= 0. Throws std::invalid_argument "where: weights must be finite and >= 0".
 void checkWeight(double weight, const std::string& where);
 
-// One node's state of one term: its weight there and its residual's data
-// (with the node's target, where the residual has one).
-struct CostData {
-  double weight = 0;
-  std::unique_ptr<ResidualData> residual;
-};
-
 // One entry of the OCP's term list (ocp.costs): immutable, and cheap to copy
 // (OCPs built from the same settings share the residual).
 class Cost {
@@ -42,13 +35,15 @@ class Cost {
   double weight(bool terminal) const { return terminal ? terminal_weight_ : running_weight_; }
   // A term that needs u has no terminal part: its terminal weight is 0.
   bool hasTerminal() const { return !(residual_->needs() & kNeedsControl); }
-  CostData createData(bool terminal) const;
 
-  // The value, gradient and Gauss-Newton Hessian at p, times scale (dt for a
-  // running node) and the node's weight. addGaussNewton follows addGradient at p.
-  double value(CostData& d, const NodePoint& p) const;
-  void addGradient(CostData& d, const NodePoint& p, double scale, CostDerivatives& out) const;
-  void addGaussNewton(CostData& d, const NodePoint& p, double scale, CostDerivatives& out) const;
+  // The value, gradient and Gauss-Newton Hessian at p under the node's
+  // weight, times scale (dt for a running node); d is the residual's data
+  // there. addGaussNewton follows addGradient at p.
+  double value(double weight, ResidualData& d, const NodePoint& p) const;
+  void addGradient(double weight, ResidualData& d, const NodePoint& p, double scale,
+                   CostDerivatives& out) const;
+  void addGaussNewton(double weight, ResidualData& d, const NodePoint& p, double scale,
+                      CostDerivatives& out) const;
 
  private:
   std::string type_, name_;

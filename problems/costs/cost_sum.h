@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <string_view>
 #include <vector>
 
@@ -26,6 +27,17 @@ struct TermValues {
   double total() const;
 };
 
+// One node's terms in the OCP's model, in the list's order: each term's
+// weight there (0 switches it off there) and its residual's parameters (null
+// for a residual without).
+struct NodeTerms {
+  std::vector<double> weights;
+  std::vector<std::unique_ptr<ResidualParams>> params;
+};
+// One node's residual data of the terms, in a solver's data (OcpData), each
+// reading its parameters in the model's NodeTerms of that node.
+using TermData = std::vector<std::unique_ptr<ResidualData>>;
+
 // Which terms a gradient pass takes: the adjoint gradient adds the terms that
 // read frames' Jacobians after the provider's vjp (which leaves them), the
 // others (the gravity channel among them) before it.
@@ -42,16 +54,20 @@ class CostSum {
   // The term's index, -1 when there is none of that name.
   int index(std::string_view name) const;
 
-  std::vector<CostData> createData(bool terminal) const;
+  // A node's terms with the list's weights and the residuals' first parameters.
+  NodeTerms createTerms(bool terminal) const;
+  // The data evaluating node's terms; frames[i]: term i's frames in the
+  // node's DynamicsData (Residual::addFrames). node must outlive it.
+  TermData createData(const NodeTerms& node, const std::vector<std::vector<int>>& frames) const;
 
   // sum of w/2 |r|^2 at p, each term's value into terms when given.
-  double value(std::vector<CostData>& d, const NodePoint& p, TermValues* terms) const;
+  double value(const NodeTerms& node, TermData& d, const NodePoint& p, TermValues* terms) const;
   // out.lx, lu, lg += the terms' gradients times scale (dt for a running node).
-  void addGradient(std::vector<CostData>& d, const NodePoint& p, double scale, CostDerivatives& out,
-                   TermSet which) const;
+  void addGradient(const NodeTerms& node, TermData& d, const NodePoint& p, double scale,
+                   CostDerivatives& out, TermSet which) const;
   // out.lxx, luu, lux = the terms' Gauss-Newton Hessians times scale, after
   // addGradient(All) at p.
-  void gaussNewton(std::vector<CostData>& d, const NodePoint& p, double scale,
+  void gaussNewton(const NodeTerms& node, TermData& d, const NodePoint& p, double scale,
                    CostDerivatives& out) const;
 
  private:

@@ -11,13 +11,9 @@ using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
 EeOrientation::Data::Data(int nv)
-    : ResidualData(3),
-      reference_(Eigen::Quaterniond::Identity()),
-      reference_t_(Matrix3d::Identity()),
-      jr_inv_(Matrix3d::Identity()),
-      jac_(Matrix3X::Zero(3, nv)) {}
+    : ResidualData(3), jr_inv(Matrix3d::Identity()), jac(Matrix3X::Zero(3, nv)) {}
 
-void EeOrientation::Data::setReference(const Eigen::Quaterniond& q) {
+void EeOrientation::Params::setReference(const Eigen::Quaterniond& q) {
   const double norm = q.norm();
   // A C string: a std::string per call would allocate on every control cycle.
   if (!(std::isfinite(norm) && norm > 0))
@@ -38,7 +34,7 @@ Matrix3d skew(const Vector3d& v) {
 
 void EeOrientation::orientationJacobian(Data& d, const NodePoint& p) {
   const Frame& f = p.dyn.frame(d.frames[0]);
-  d.jac_.noalias() = (d.jr_inv_ * f.rot.transpose()) * f.ang_jac;
+  d.jac.noalias() = (d.jr_inv * f.rot.transpose()) * f.ang_jac;
 }
 
 Vector3d rotationLog(const Matrix3d& rotation) {
@@ -82,13 +78,17 @@ EeOrientation::EeOrientation(const TermContext& context, keys::Site site,
   }
 }
 
-std::unique_ptr<ResidualData> EeOrientation::createData() const {
-  auto d = std::make_unique<Data>(nv_);
+std::unique_ptr<ResidualParams> EeOrientation::createParams() const {
+  auto p = std::make_unique<Params>();
   // As given: a derived reference is a rotation matrix's quaternion, which
   // normalising again would move in its last bits.
-  d->reference_ = start_;
-  d->reference_t_ = start_.toRotationMatrix().transpose();
-  return d;
+  p->reference_ = start_;
+  p->reference_t_ = start_.toRotationMatrix().transpose();
+  return p;
+}
+
+std::unique_ptr<ResidualData> EeOrientation::createData() const {
+  return std::make_unique<Data>(nv_);
 }
 
 nlohmann::json EeOrientation::keys() const {
@@ -111,15 +111,16 @@ void EeOrientation::calc(ResidualData& data, const NodePoint& p) const {
   // Through a fixed-size map: GCC 12 misreads a Vector3d assigned to a
   // dynamic vector as an AVX read past its end (-Warray-bounds).
   Eigen::Map<Vector3d> r(d.r.data());
-  r = rotationLog(d.reference_t_ * p.dyn.frame(d.frames[0]).rot);
-  d.jr_inv_ = rightJacobianInverse(r);
+  const Matrix3d& reference_t = static_cast<const Params&>(*d.params).reference_t_;
+  r = rotationLog(reference_t * p.dyn.frame(d.frames[0]).rot);
+  d.jr_inv = rightJacobianInverse(r);
 }
 
 void EeOrientation::jacobians(ResidualData& data, const NodePoint& p, Mat& rx, Mat& ru) const {
   auto& d = static_cast<Data&>(data);
   orientationJacobian(d, p);
   rx.setZero();
-  rx.leftCols(nv_) = d.jac_;
+  rx.leftCols(nv_) = d.jac;
   ru.setZero();
 }
 
@@ -128,7 +129,7 @@ void EeOrientation::addVjp(ResidualData& data, const NodePoint& p, double c, con
                            CostDerivatives& out) const {
   auto& d = static_cast<Data&>(data);
   const Frame& f = p.dyn.frame(d.frames[0]);
-  const Vector3d world = f.rot * (d.jr_inv_.transpose() * Vector3d(g));
+  const Vector3d world = f.rot * (d.jr_inv.transpose() * Vector3d(g));
   out.lx.head(nv_).noalias() += c * f.ang_jac.transpose() * world;
 }
 
@@ -136,7 +137,7 @@ void EeOrientation::addGaussNewton(ResidualData& data, const NodePoint& p, doubl
                                    CostDerivatives& out) const {
   auto& d = static_cast<Data&>(data);
   orientationJacobian(d, p);
-  out.lxx.topLeftCorner(nv_, nv_).noalias() += c * d.jac_.transpose() * d.jac_;
+  out.lxx.topLeftCorner(nv_, nv_).noalias() += c * d.jac.transpose() * d.jac;
 }
 
 }  // namespace mpc

@@ -29,8 +29,7 @@ Eigen::Matrix3d rightJacobianInverse(const Eigen::Vector3d& r);
 
 class EeOrientation : public Residual {
  public:
-  struct Data : ResidualData {
-    explicit Data(int nv);
+  struct Params : ResidualParams {
     // The node's reference R_k (world from site): any finite nonzero
     // quaternion, normalised here; throws std::invalid_argument otherwise.
     void setReference(const Eigen::Quaterniond& q);
@@ -38,10 +37,13 @@ class EeOrientation : public Residual {
 
    private:
     friend class EeOrientation;
-    Eigen::Quaterniond reference_;
-    Eigen::Matrix3d reference_t_;  // R_k^T
-    Eigen::Matrix3d jr_inv_;       // J_r^{-1}(r), from calc
-    Matrix3X jac_;                 // dr/dq, for the Gauss-Newton Hessian
+    Eigen::Quaterniond reference_ = Eigen::Quaterniond::Identity();
+    Eigen::Matrix3d reference_t_ = Eigen::Matrix3d::Identity();  // R_k^T
+  };
+  struct Data : ResidualData {
+    explicit Data(int nv);
+    Eigen::Matrix3d jr_inv;  // J_r^{-1}(r), from calc
+    Matrix3X jac;            // dr/dq, for the Gauss-Newton Hessian
   };
 
   // R(q) is site's; every node starts at reference (normalised; unset: the
@@ -49,6 +51,7 @@ class EeOrientation : public Residual {
   // std::invalid_argument on a zero or non-finite reference.
   EeOrientation(const TermContext& context, keys::Site site,
                 std::optional<Eigen::Quaterniond> reference);
+  std::unique_ptr<ResidualParams> createParams() const override;
   std::unique_ptr<ResidualData> createData() const override;
   nlohmann::json keys() const override;
 
@@ -60,7 +63,7 @@ class EeOrientation : public Residual {
                       CostDerivatives& out) const override;
 
  private:
-  // dr/dq = J_r^{-1} R^T J_w into d.jac_, after calc.
+  // dr/dq = J_r^{-1} R^T J_w into d.jac, after calc.
   static void orientationJacobian(Data& d, const NodePoint& p);
 
   int nv_;

@@ -17,7 +17,9 @@ EePosition::EePosition(keys::Site site, double reaching_weight, double reaching_
     checkWeight(w, "ee_position: reaching");
 }
 
-std::unique_ptr<ResidualData> EePosition::createData() const { return std::make_unique<Data>(); }
+std::unique_ptr<ResidualParams> EePosition::createParams() const {
+  return std::make_unique<Params>();
+}
 
 nlohmann::json EePosition::keys() const {
   nlohmann::json j = {{"reaching_weight", reaching_},
@@ -36,7 +38,7 @@ std::shared_ptr<const Residual> makeEePosition(Params& keys, const TermContext& 
 }
 
 void EePosition::calc(ResidualData& d, const NodePoint& p) const {
-  d.r = p.dyn.frame(d.frames[0]).pos - static_cast<const Data&>(d).target;
+  d.r = p.dyn.frame(d.frames[0]).pos - static_cast<const Params&>(*d.params).target;
 }
 
 void EePosition::jacobians(ResidualData& d, const NodePoint& p, Mat& rx, Mat& ru) const {

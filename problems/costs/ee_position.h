@@ -14,14 +14,13 @@ namespace mpc {
 
 class EePosition : public Residual {
  public:
-  struct Data : ResidualData {
-    Data() : ResidualData(3), target(Eigen::Vector3d::Zero()) {}
-    Eigen::Vector3d target;
+  struct Params : ResidualParams {
+    Eigen::Vector3d target = Eigen::Vector3d::Zero();
   };
 
   // Throws std::invalid_argument on a negative or non-finite weight.
   EePosition(keys::Site site, double reaching_weight, double reaching_terminal_weight);
-  std::unique_ptr<ResidualData> createData() const override;
+  std::unique_ptr<ResidualParams> createParams() const override;
   nlohmann::json keys() const override;
   // The reaching phase's weight of a running or the terminal node.
   double reachingWeight(bool terminal) const { return terminal ? reaching_terminal_ : reaching_; }
