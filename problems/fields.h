@@ -99,6 +99,16 @@ std::string showValue(const nlohmann::json& v);
 std::string describeRange(const Range& r);
 // `"a"`, `"b"` or `"c"`: a choice's options for the docs.
 std::string describeChoice(const std::vector<std::string>& names);
+// A key a registry entry reads with Params rather than through a field
+// table (a constraint family's, a task type's), as configs/README.md's
+// generated tables document it; markdown.
+struct KeyDoc {
+  const char* key;  // "margin_rad", "planes[j].normal"
+  const char* default_text;
+  const char* unit;  // "" for none
+  const char* meaning;
+};
+
 // One row of a markdown table, each | inside a cell escaped.
 std::string markdownRow(const std::vector<std::string>& cells);
 // A row's default as a table shows it: its text, else its value in backticks.

@@ -103,10 +103,15 @@ TEST_F(Cli, ListNamesEverySolverScenarioProviderAndModel) {
   EXPECT_NE(r.out.find("models: iiwa14 iiwa14_authors panda ur5e\n"), std::string::npos) << r.out;
 }
 
-TEST_F(Cli, ListParamsMarkdownPrintsTheGeneratedTable) {
-  const Outcome r = mpcbench("list --params-markdown");
+TEST_F(Cli, ListMarkdownPrintsTheNamedTableAndNamesAnUnknownOne) {
+  const Outcome r = mpcbench("list --markdown solver-params");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, solverParameterTable());
+  const Outcome unknown = mpcbench("list --markdown solver-param");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.err.find("--markdown: no table 'solver-param' (one of config-keys"),
+            std::string::npos)
+      << unknown.err;
 }
 
 TEST_F(Cli, ListJsonNamesSolversWithRolesTermsFamiliesAndResultKinds) {
@@ -139,7 +144,8 @@ TEST_F(Cli, ListJsonNamesSolversWithRolesTermsFamiliesAndResultKinds) {
   for (const auto& t : list["cost_terms"]) {
     types.push_back(t["type"]);
     names.push_back(t["default_name"]);
-    EXPECT_FALSE(t["doc"].get<std::string>().empty()) << t;
+    EXPECT_FALSE(t["residual"].get<std::string>().empty()) << t;
+    EXPECT_FALSE(t["keys"].get<std::string>().empty()) << t;
   }
   EXPECT_EQ(types, termTypes().names());
   EXPECT_EQ(names, (std::vector<std::string>{"state_reg", "ee_tracking", "torque_reg",

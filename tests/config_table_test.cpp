@@ -7,18 +7,9 @@
 
 #include "harness/app/config.h"
 #include "harness_support.h"
-#include "tests/readme_support.h"
 
 namespace mpc {
 namespace {
-
-TEST(ConfigTable, ConfigsReadmeHoldsTheGeneratedKeyTable) {
-  const std::string readme = test::betweenMarkers(test::configsReadme(), "config-keys");
-  ASSERT_FALSE(readme.empty()) << "configs/README.md lacks its config-keys markers";
-  EXPECT_EQ(readme, configKeyTable())
-      << "configs/README.md's key table differs from the config's tables: run "
-         "`make readme-tables`";
-}
 
 // Key paths as the docs write them: a list's entries as key[i], and nothing
 // below a row whose value the docs leave to another table (the task type's

@@ -154,6 +154,12 @@ class NamesComeFromMpcbench(unittest.TestCase):
             self.assertEqual(subprocess.run(command + [copy], capture_output=True).returncode, 0)
             with open(copy) as f:
                 self.assertEqual(f.read(), text)
+            # A block mpcbench has no table for is bad input, named.
+            with open(copy, "w") as f:
+                f.write(text.replace("<!-- cost-terms:", "<!-- cost-term:"))
+            unknown = subprocess.run(command + [copy], capture_output=True, text=True)
+            self.assertEqual(unknown.returncode, 2)
+            self.assertIn("no table 'cost-term'", unknown.stderr)
 
     # A figure of one constraint family reads that family's own fields (a plane's normal,
     # a joint's limits) and so names it; no file keeps a list of them.

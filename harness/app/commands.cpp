@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iterator>
+#include <utility>
 
 #include "harness/loop/closed_loop.h"
 #include "harness/app/config.h"
@@ -11,8 +12,10 @@
 #include "harness/loop/soak.h"
 #include "harness/app/output.h"
 #include "harness/loop/tasks/registry.h"
+#include "problems/constraints/constraint_set.h"
 #include "problems/costs/terms.h"
 #include "problems/dynamics.h"
+#include "solvers/parameter_table.h"
 #include "solvers/registry.h"
 
 namespace mpc {
@@ -93,7 +96,10 @@ std::vector<std::string> modelNames() {
 nlohmann::json costTermsJson() {
   nlohmann::json terms = nlohmann::json::array();
   for (const TermType& t : termTypes().entries())
-    terms.push_back({{"type", t.name}, {"default_name", t.default_name}, {"doc", t.doc}});
+    terms.push_back({{"type", t.name},
+                     {"default_name", t.default_name},
+                     {"residual", t.residual},
+                     {"keys", t.keys}});
   return terms;
 }
 
@@ -103,6 +109,32 @@ std::string joined(const std::vector<std::string>& names) {
   return text;
 }
 }  // namespace
+
+namespace {
+// configs/README.md's generated blocks, by name.
+const std::vector<std::pair<std::string, std::string (*)()>>& readmeTables() {
+  static const std::vector<std::pair<std::string, std::string (*)()>> tables = {
+      {"config-keys", configKeyTable},
+      {"solver-params", solverParameterTable},
+      {"cost-terms", termTypeTable},
+      {"constraint-families", constraintTypeTable},
+      {"tasks", taskTypeTable}};
+  return tables;
+}
+}  // namespace
+
+std::vector<std::string> readmeTableNames() {
+  std::vector<std::string> names;
+  for (const auto& entry : readmeTables()) names.push_back(entry.first);
+  return names;
+}
+
+std::string readmeTable(const std::string& name) {
+  for (const auto& [table_name, table] : readmeTables())
+    if (table_name == name) return table();
+  throw InputError("--markdown: no table '" + name + "' (one of" + joined(readmeTableNames()) +
+                   ")");
+}
 
 nlohmann::json listJson() {
   nlohmann::json solvers = nlohmann::json::array();

@@ -44,4 +44,13 @@ std::string listText();
 // the figures take their names from here or from the result files).
 nlohmann::json listJson();
 
+// mpcbench list --markdown NAME: the table of configs/README.md's block NAME
+// (<!-- NAME:begin -->), generated from the table it documents: config-keys
+// (the config's field tables), solver-params (the solvers'), cost-terms,
+// constraint-families and tasks (the registries). Throws InputError naming --markdown
+// on another name.
+std::string readmeTable(const std::string& name);
+// Their names.
+std::vector<std::string> readmeTableNames();
+
 }  // namespace mpc

@@ -353,7 +353,7 @@ FieldTable<Config> ocpTable() {
                      "R_ref, the site's orientation (world from site) that the orientation term "
                      "holds every node to, as a quaternion `[w, x, y, z]`, normalised. A task can "
                      "set each node's reference itself (the term's "
-                     "`EeOrientation::Data::setReference`)"),
+                     "`EeOrientation::Params::setReference`)"),
            [](Params& o, Config& c) {
              if (!c.paper_weights) return;  // the list's reads it as an error
              if (const auto q = keys::unitQuaternion(o, "ee_orientation_ref"))

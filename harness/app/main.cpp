@@ -70,12 +70,14 @@ int main(int argc, char** argv) {
   list->add_flag("--json", list_json,
                  "as JSON: solvers with their roles, tasks, providers, scenarios, cost terms, "
                  "constraint families, models, result kinds");
-  bool list_params = false;
-  list->add_flag("--params-markdown", list_params,
-                 "configs/README.md's table of solver parameters, from the solvers' tables");
-  bool list_config = false;
-  list->add_flag("--config-markdown", list_config,
-                 "configs/README.md's table of config keys, from the config's tables");
+  std::string markdown;
+  list->add_option("--markdown", markdown,
+                   "one of configs/README.md's generated tables, by its block's name:" +
+                       [] {
+                         std::string names;
+                         for (const std::string& n : mpc::readmeTableNames()) names += " " + n;
+                         return names;
+                       }());
   CLI::App* render = app.add_subcommand(
       "render", "replay a run in MuJoCo offscreen (EGL) to an H.264 MP4 through ffmpeg");
   std::string metrics;
@@ -120,10 +122,8 @@ int main(int argc, char** argv) {
     } else if (*render) {
       mpc::renderCommand(metrics, out, render_options);
       std::cout << out << "\n";
-    } else if (list_params) {
-      std::cout << mpc::solverParameterTable();
-    } else if (list_config) {
-      std::cout << mpc::configKeyTable();
+    } else if (!markdown.empty()) {
+      std::cout << mpc::readmeTable(markdown);
     } else {
       std::cout << (list_json ? mpc::listJson().dump(2) + "\n" : mpc::listText());
     }

@@ -3,31 +3,40 @@
 Usage: python3 harness/orchestration readme --mpcbench BUILD/mpcbench [--check] [README]
 
 Between the markers <!-- NAME:begin --> and <!-- NAME:end --> the README holds
-what `mpcbench list --config-markdown` (config-keys) and `--params-markdown`
-(solver-params) print; this writes them there (the README's other text is kept
-as it is), or with --check exits 1 naming each block that differs. The unit
-tests ConfigTable.* and ParameterTable.* fail until the README is written.
-Exit 2 with one line on a missing binary, file or marker.
+what `mpcbench list --markdown NAME` prints, for every NAME mpcbench has
+(`mpcbench list --help` names them); this writes them there (the README's other
+text is kept as it is), or with --check exits 1 naming each block that
+differs. The unit test ReadmeTables.* fails until the README is written.
+Exit 2 with one line on a missing binary, file or marker, or a block whose
+name mpcbench has no table for.
 """
 import argparse
 import os
+import re
 import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-BLOCKS = (("config-keys", "--config-markdown"), ("solver-params", "--params-markdown"))
 
 
 class ReadmeError(Exception):
     """A missing binary, file or marker: one line."""
 
 
-def generated(mpcbench, flag):
+def generated(mpcbench, name):
     try:
-        return subprocess.run([mpcbench, "list", flag], capture_output=True, text=True,
-                              check=True).stdout
-    except (OSError, subprocess.CalledProcessError) as e:
-        raise ReadmeError(f"--mpcbench {mpcbench}: `list {flag}` failed ({e})") from e
+        return subprocess.run([mpcbench, "list", "--markdown", name], capture_output=True,
+                              text=True, check=True).stdout
+    except OSError as e:
+        raise ReadmeError(f"--mpcbench {mpcbench}: cannot run ({e.strerror})") from e
+    except subprocess.CalledProcessError as e:
+        raise ReadmeError(f"--mpcbench {mpcbench}: `list --markdown {name}` failed: "
+                          f"{e.stderr.strip()}") from e
+
+
+def blocks(text):
+    """The names of the generated blocks in text, in their order."""
+    return re.findall(r"^<!-- ([a-z0-9-]+):begin -->$", text, re.MULTILINE)
 
 
 def span(text, path, name):
@@ -52,8 +61,11 @@ def main():
         except OSError as e:
             raise ReadmeError(f"{args.readme}: cannot be read ({e.strerror})") from e
         new, stale = text, []
-        for name, flag in BLOCKS:
-            block = generated(args.mpcbench, flag)
+        names = blocks(text)
+        if not names:
+            raise ReadmeError(f"{args.readme}: no <!-- NAME:begin --> markers")
+        for name in names:
+            block = generated(args.mpcbench, name)
             i, j = span(new, args.readme, name)
             if new[i:j] != block:
                 stale.append(name)

@@ -11,14 +11,47 @@ namespace mpc {
 const Registry<ConstraintType>& constraintTypes() {
   static const Registry<ConstraintType> registry(
       "constraint family",
-      {{"joint_position", "lower <= q <= upper: the model's ranges shrunk by margin_rad, or given",
+      {{"joint_position",
+        "the joint position bounds lower + margin <= q_k <= upper - margin on nodes 1..N "
+        "(g = (q - upper, lower - q) <= 0, rad).",
+        {{"lower_rad`, `upper_rad", "the model's joint ranges", "rad",
+          "per-joint ranges (nv numbers each); a joint without a range in the model needs them."},
+         {"margin_rad", "`0`", "rad",
+          "shrinks every range at both ends, in [0, 10]; no range may become empty."}},
         parseJointPosition, nullptr},
-       {"joint_velocity", "|v_i| <= limit_rad_s[i] (KUKA's iiwa 14 limits by default)",
+       {"joint_velocity",
+        "the joint velocity bounds |v_i| <= limit_i on nodes 1..N (g = (v - limit, -limit - v), "
+        "rad/s).",
+        {{"limit_rad_s",
+          "KUKA's LBR iiwa 14 R820 limits, 85, 85, 100, 75, 130, 135, 135 deg/s (iiwa14 models "
+          "only)",
+          "rad/s", "per-joint limits (nv numbers, each > 0); required for any other model."}},
         parseJointVelocity, nullptr},
        {"ee_half_spaces",
-        "n_j . p_s(q) <= offset_m for each plane {normal, offset_m, site: s (default ee_site)}",
+        "end-effector half-spaces n . p_ee <= c on nodes 1..N (a wall, a table, a ceiling). "
+        "g = n . p_ee - c is the signed distance in metres.",
+        {{"planes", "required", "", "a non-empty list, each `{normal, offset_m, site}`."},
+         {"planes[j].normal", "required", "",
+          "n, world frame, pointing out of the allowed side: a unit vector to 1e-6 (then "
+          "normalised exactly; a vector of another length is an error, not rescaled)."},
+         {"planes[j].offset_m", "required", "m", "c, in [-100, 100]."},
+         {"planes[j].site", "`ee_site`", "",
+          "the site whose position p_ee is for this plane, by name, as the `ee_position` term's "
+          "`site` (planes may keep different sites on their sides); `plant.model` must have a "
+          "site of that name too."}},
         parseHalfSpaces, parseHalfSpaces}});
   return registry;
+}
+
+std::string constraintTypeTable() {
+  std::string table = "| key | default | unit | meaning |\n|---|---|---|---|\n";
+  for (const ConstraintType& t : constraintTypes().entries()) {
+    const std::string name = "`" + std::string(t.name) + "`";
+    table += markdownRow({name + " entry", "", "", t.doc});
+    for (const KeyDoc& k : t.keys)
+      table += markdownRow({name + ": `" + k.key + "`", k.default_text, k.unit, k.meaning});
+  }
+  return table;
 }
 
 std::shared_ptr<const Residual> parseFamilyKey(const ConstraintType& type, Params& constraints,

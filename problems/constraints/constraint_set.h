@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "problems/fields.h"
 #include "problems/residual.h"
 #include "problems/model.h"
 #include "problems/params.h"
@@ -36,7 +37,8 @@ struct ConstraintFamily {
 // (constraints.ee_half_spaces: [...]).
 struct ConstraintType {
   const char* name;
-  const char* doc;  // one line
+  const char* doc;  // what the family bounds, in markdown
+  std::vector<KeyDoc> keys;
   // Reads the family's own keys from its entry against the model, entry.finish()
   // included; null when off. Throws std::invalid_argument naming the key.
   std::shared_ptr<const Residual> (*parse)(Params& entry, const ArmModel& arm, bool enabled);
@@ -46,8 +48,11 @@ struct ConstraintType {
 };
 
 // The families in their rows' order. A new family is its residual's file
-// pair and one line in constraint_set.cpp's table.
+// pair and one entry in constraint_set.cpp's table.
 const Registry<ConstraintType>& constraintTypes();
+// Their keys as configs/README.md's markdown table (`mpcbench list --markdown
+// constraint-families`).
+std::string constraintTypeTable();
 
 // constraints.<type.name> of the object spelling from the constraints object
 // (a list entry is type.parse(entry, arm, true)).

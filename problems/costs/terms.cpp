@@ -10,6 +10,7 @@
 #include "problems/costs/joint_velocity.h"
 #include "problems/costs/state_regularisation.h"
 #include "problems/costs/torque_regularisation.h"
+#include "problems/fields.h"
 #include "problems/keys.h"
 
 namespace mpc {
@@ -17,19 +18,39 @@ namespace mpc {
 const Registry<TermType>& termTypes() {
   static const Registry<TermType> registry(
       "cost term type",
-      {{"state_reg", "state_reg", "r = s .* (x - x_ref); state_w: s (nx)", makeStateRegularisation},
+      {{"state_reg", "state_reg", "s .* (x - x_ref)",
+        "`state_w`: s, nx entries >= 0 (default: the model's `ocp.weights.state_w`).",
+        makeStateRegularisation},
        {"ee_position", "ee_tracking",
-        "r = p_s(q) - p_k, p_k the task's target; site: s (default ee_site); reaching_weight, "
-        "reaching_terminal_weight: the weights before the task's start",
+        "p_s(q) - p_k, p_s the position of site s, p_k the task's target at node k",
+        "`site`: s, a site of `model` by name (default `ee_site`; `iiwa14.xml` also has "
+        "`\"elbow\"`, on joint 4's axis; an unknown name is an error listing the model's sites; "
+        "the metrics echo it only when given); `reaching_weight` (default `1`), "
+        "`reaching_terminal_weight` (default `10 ocp.dt_s`): the running and terminal weights "
+        "before the task's start (`task.schedule`); the entry's `weight` and `terminal_weight` "
+        "hold from the start. The task drives the list's first term of this type.",
         makeEePosition},
-       {"torque_reg", "torque_reg", "r = t .* (u - g(q)), running nodes only; torque_w: t (nu)",
+       {"torque_reg", "torque_reg", "t .* (u - g(q)), running nodes only",
+        "`torque_w`: t, nv entries >= 0 (default: the model's `ocp.weights.torque_w`, else "
+        "ones).",
         makeTorqueRegularisation},
        {"ee_orientation", "ee_orientation",
-        "r = log(R_k^T R_s(q)) in so(3); site: s (default ee_site); reference: R_k, "
-        "[w, x, y, z] (default: at x_ref)",
+        "log(R_k^T R_s(q)) in so(3), R_s the rotation of site s",
+        "`site`: s, as `ee_position`'s; `reference`: R_k of every node, `[w, x, y, z]` of norm 1 "
+        "within 1e-6 (default: the site's orientation at x_ref; a trajectory task with "
+        "orientations sets each node's).",
         makeEeOrientation},
-       {"joint_velocity", "joint_velocity", "r = s .* v; velocity_w: s (nv)", makeJointVelocity}});
+       {"joint_velocity", "joint_velocity", "s .* v",
+        "`velocity_w`: s, nv entries >= 0 (default ones).", makeJointVelocity}});
   return registry;
+}
+
+std::string termTypeTable() {
+  std::string table = "| type | default name | residual r | its own keys |\n|---|---|---|---|\n";
+  for (const TermType& t : termTypes().entries())
+    table += markdownRow({"`" + std::string(t.name) + "`", "`" + std::string(t.default_name) + "`",
+                          t.residual, t.keys});
+  return table;
 }
 
 Cost parseTerm(Params& entry, const TermContext& context) {

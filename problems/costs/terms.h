@@ -1,9 +1,11 @@
 // The cost-term registry: every residual type an ocp.costs entry can name,
 // with the factory that reads the entry's own keys. A new term is its
 // residual's file pair and one line in terms.cpp's table; the config loader,
-// the metrics, the CSV and `mpcbench list` take it from here.
+// the metrics, the CSV, `mpcbench list` and configs/README.md's table of
+// term types (termTypeTable) take it from here.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "problems/costs/cost.h"
@@ -15,11 +17,14 @@ namespace mpc {
 struct TermType {
   const char* name;          // the entry's "type"
   const char* default_name;  // the entry's "name" when it gives none
-  const char* doc;           // one line: the residual and its keys
+  const char* residual;      // r, in markdown
+  const char* keys;          // the entry's own keys, their defaults and bounds, in markdown
   std::shared_ptr<const Residual> (*make)(Params& keys, const TermContext& context);
 };
 
 const Registry<TermType>& termTypes();
+// The registry as configs/README.md's markdown table (`mpcbench list --markdown cost-terms`).
+std::string termTypeTable();
 
 // One ocp.costs entry: type (required), name (default the type's; the
 // metrics' and the CSV's name of the term), weight (running nodes, default 1),

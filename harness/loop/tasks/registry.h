@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "harness/loop/tasks/task.h"
+#include "problems/fields.h"
 #include "problems/params.h"
 #include "problems/registry.h"
 
@@ -20,9 +21,12 @@ struct TaskType {
   const char* name;  // the task object's "type"
   // Reads the type's own keys (relative file names resolve against base_dir).
   std::unique_ptr<Task> (*parse)(Params& keys, const std::string& base_dir);
+  std::vector<KeyDoc> keys;  // as configs/README.md's task table shows them
 };
 
 const Registry<TaskType>& taskTypes();
+// Their keys as configs/README.md's markdown table (`mpcbench list --markdown tasks`).
+std::string taskTypeTable();
 
 // taskTypes().names().
 std::vector<std::string> taskTypeNames();
