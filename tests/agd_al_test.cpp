@@ -3,10 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "harness/app/config.h"
-#include "harness/loop/closed_loop.h"
-#include "harness/loop/open_loop.h"
 #include "solvers/registry.h"
 #include "tests/constraint_support.h"
+#include "tests/harness_support.h"
 #include "tests/support.h"
 
 namespace mpc {
@@ -60,7 +59,7 @@ class AgdAlOpenLoop : public testing::TestWithParam<test::ConstrainedProblem> {}
 // 100 on a row in rad ADAM needs the longer schedule (0.15 %, measured).
 TEST_P(AgdAlOpenLoop, ReachesIpoptsConstrainedOptimum) {
   const Config c = loadConfig(GetParam().config, GetParam().overrides);
-  OpenLoopProblem p = openLoopProblem(c);
+  OpenLoopProblem p = test::openLoopAssembled(c);
   Trajectory ipopt = p.guess;
   ASSERT_EQ(makeSolver("ipopt")->solve(p.ocp, ipopt, Budget{300, 0, 1e-9}).status,
             SolveStatus::Converged);
@@ -69,7 +68,7 @@ TEST_P(AgdAlOpenLoop, ReachesIpoptsConstrainedOptimum) {
 
   Config free = c;
   free.ocp.constraints.clear();
-  OpenLoopProblem unconstrained = openLoopProblem(free);
+  OpenLoopProblem unconstrained = test::openLoopAssembled(free);
   Trajectory u = unconstrained.guess;
   makeSolver("ipopt")->solve(unconstrained.ocp, u, Budget{300, 0, 1e-9});
   EXPECT_GT(test::maxViolation(p.ocp, u.us), 1e-2) << "the constraint does not bind";
@@ -100,7 +99,7 @@ nlohmann::json closedLoopViolation(const std::string& config, const char* family
   const Config c = loadConfig(
       config, {"duration_s=4", "solver.name=agd-al",
                "solver.params.reset_multipliers=" + std::string(reset ? "true" : "false")});
-  const RunResult run = runClosedLoop(c);
+  const RunResult run = test::runAssembled(c);
   EXPECT_EQ(run.metrics["status"], "ok");
   return run.metrics["constraints"][family];
 }

@@ -89,7 +89,10 @@ std::vector<Vec> fixedTorques(Ocp& ocp) {
 
 class AuthorsOcp : public ::testing::Test {
  protected:
-  AuthorsOcp() : config(loadConfig(test::kCircle)), ocp(config.dynamics, config.ocp) {
+  AuthorsOcp()
+      : config(loadConfig(test::kCircle)),
+        assembly(assemble(config)),
+        ocp(assembly.dynamics, config.ocp) {
     x0 = Vec::Zero(14);
     x0.head(7) = paperQ0();
     x0[7] = 0.3;  // a moving start, so that the dynamics matter
@@ -101,6 +104,7 @@ class AuthorsOcp : public ::testing::Test {
     return ocp.rollout(fixedTorques(ocp), xs);
   }
   Config config;
+  Assembly assembly;
   Ocp ocp;
   Vec x0;
 };
@@ -129,7 +133,7 @@ TEST_F(AuthorsOcp, DefaultsAreTheAuthorsModelSiteAndTerminalWeights) {
 TEST_F(AuthorsOcp, CostBeforeTheStartEqualsTheHandComputation) {
   const std::vector<Eigen::Vector3d> targets(6, Eigen::Vector3d(0.6, 0, 0.155));
   const HandCost hand =
-      handCost(*config.arm, x0, fixedTorques(ocp), targets, {1, 1, 1, 1, 1, 0.4});
+      handCost(*assembly.arm, x0, fixedTorques(ocp), targets, {1, 1, 1, 1, 1, 0.4});
   EXPECT_NEAR(ocpCost(1.999), hand.total, 1e-9 * hand.total);
 }
 
@@ -139,7 +143,7 @@ TEST_F(AuthorsOcp, CostAfterTheStartEqualsTheHandComputation) {
   for (int k = 0; k < 5; ++k) targets.push_back(test::circleTarget(t + k * 0.04));
   targets.push_back(test::circleTarget(t + 4 * 0.04));  // the terminal node: node N-1's target
   const HandCost hand =
-      handCost(*config.arm, x0, fixedTorques(ocp), targets, {30, 30, 30, 30, 30, 30});
+      handCost(*assembly.arm, x0, fixedTorques(ocp), targets, {30, 30, 30, 30, 30, 30});
   EXPECT_NEAR(ocpCost(t), hand.total, 1e-9 * hand.total);
   // The OCP's end-effector point is MuJoCo's site: the same terminal position.
   EXPECT_LT((ocp.node(5).dyn->frame(0).pos - hand.terminal_ee).norm(), 1e-12);

@@ -93,8 +93,8 @@ TEST(Calibration, TheQuantileIsOverProblemMediansSoPreemptedRepeatsDoNotSetTheCo
 }
 
 // The paper's problem at the circle's start, tracking active.
-std::vector<SampledProblem> problemsAtTheStart(const Config& c, int count) {
-  Ocp ocp(c.dynamics, c.ocp);
+std::vector<SampledProblem> problemsAtTheStart(const Config& c, const Assembly& a, int count) {
+  Ocp ocp(a.dynamics, c.ocp);
   Vec x0 = Vec::Zero(ocp.nx());
   x0.head(ocp.nu()) = c.initial_q;
   ocp.setInitialState(x0);
@@ -104,7 +104,8 @@ std::vector<SampledProblem> problemsAtTheStart(const Config& c, int count) {
 
 TEST(Calibration, EveryProblemIsTimedAtBothCountsWithItsRepeats) {
   const Config c = shortCircle(3);
-  const ProblemTimings t = timeProblems(c, c.solver, problemsAtTheStart(c, 3));
+  const Assembly a = assemble(c);
+  const ProblemTimings t = timeProblems(c, a, c.solver, problemsAtTheStart(c, a, 3));
   EXPECT_EQ(t.t_s, std::vector<double>(3, 2.0));
   ASSERT_EQ(t.small_us.size(), 3u);
   ASSERT_EQ(t.large_us.size(), 3u);
@@ -118,8 +119,9 @@ TEST(Calibration, EveryProblemIsTimedAtBothCountsWithItsRepeats) {
 
 TEST(Calibration, ASolverThatDivergesOnEveryProblemIsACalibrationDivergence) {
   const Config c = shortCircle(3, {"solver.params.alpha=1e30", "solver.budget.mode=equal_compute"});
-  const std::vector<SampledProblem> problems = problemsAtTheStart(c, 2);
-  const ProblemTimings t = timeProblems(c, c.solver, problems);
+  const Assembly a = assemble(c);
+  const std::vector<SampledProblem> problems = problemsAtTheStart(c, a, 2);
+  const ProblemTimings t = timeProblems(c, a, c.solver, problems);
   EXPECT_TRUE(t.t_s.empty());
   EXPECT_EQ(t.skipped, 2);
   EXPECT_TRUE(t.skipped_diverged);
@@ -127,7 +129,7 @@ TEST(Calibration, ASolverThatDivergesOnEveryProblemIsACalibrationDivergence) {
   EXPECT_EQ(t.skipped_reason.rfind("diverged after ", 0), 0u) << t.skipped_reason;
   EXPECT_NE(t.skipped_reason.find(" of 1 iterations at t = 2 s"), std::string::npos)
       << t.skipped_reason;
-  EXPECT_THROW(calibrateIterations(c, c.solver, problems), CalibrationDiverged);
+  EXPECT_THROW(calibrateIterations(c, a, c.solver, problems), CalibrationDiverged);
 }
 
 }  // namespace

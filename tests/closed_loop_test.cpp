@@ -9,6 +9,7 @@ namespace mpc {
 namespace {
 
 using test::kDisturbance;
+using test::runAssembled;
 using test::shortCircle;
 
 // What differs between two runs of one config by timing alone (configs/README.md).
@@ -24,7 +25,7 @@ nlohmann::json withoutTiming(nlohmann::json m) {
 
 TEST(ClosedLoop, IterationBudgetRunsAreDeterministic) {
   const Config config = shortCircle(2.3);
-  const RunResult a = runClosedLoop(config), b = runClosedLoop(config);
+  const RunResult a = runAssembled(config), b = runAssembled(config);
   ASSERT_EQ(a.metrics["status"], "ok");
   EXPECT_EQ(a.metrics["cycles"], 2300);
   EXPECT_EQ(withoutTiming(a.metrics).dump(), withoutTiming(b.metrics).dump());
@@ -46,7 +47,7 @@ TEST(ClosedLoop, IterationBudgetRunsAreDeterministic) {
 const double kTrackingRmsBound_mm = 80;
 
 TEST(ClosedLoop, AgdWithEightIterationsTracksTheCircle) {
-  const RunResult run = runClosedLoop(shortCircle(3.5));
+  const RunResult run = runAssembled(shortCircle(3.5));
   ASSERT_EQ(run.metrics["status"], "ok");
   EXPECT_EQ(run.metrics["iterations_per_cycle"]["min"], 8);
   EXPECT_LT(run.metrics["tracking_error_mm"]["rms"].get<double>(), kTrackingRmsBound_mm);
@@ -54,7 +55,7 @@ TEST(ClosedLoop, AgdWithEightIterationsTracksTheCircle) {
 
 TEST(ClosedLoop, DdpWithTwoIterationsTracksTheCircle) {
   const RunResult run =
-      runClosedLoop(shortCircle(3.5, {"solver.name=ddp", "solver.budget.iterations=2"}));
+      runAssembled(shortCircle(3.5, {"solver.name=ddp", "solver.budget.iterations=2"}));
   ASSERT_EQ(run.metrics["status"], "ok");
   EXPECT_EQ(run.metrics["iterations_per_cycle"]["max"], 2);
   EXPECT_LT(run.metrics["tracking_error_mm"]["rms"].get<double>(), kTrackingRmsBound_mm);
@@ -64,7 +65,7 @@ TEST(ClosedLoop, SolverDivergenceEndsTheRunAsDiverged) {
   // A step of 1e30 N m overflows the rollout on the first iteration (the
   // warm-up is skipped: it would diverge first).
   const RunResult run =
-      runClosedLoop(shortCircle(2.1, {"solver.params.alpha=1e30", "solver.warmup_iterations=0"}));
+      runAssembled(shortCircle(2.1, {"solver.params.alpha=1e30", "solver.warmup_iterations=0"}));
   EXPECT_EQ(run.metrics["status"], "diverged");
   EXPECT_EQ(run.metrics["diverged_at_cycle"], 0);
   EXPECT_EQ(run.metrics["cycles"], 0);
@@ -75,7 +76,7 @@ TEST(ClosedLoop, SolverDivergenceEndsTheRunAsDiverged) {
 TEST(ClosedLoop, PlantDivergenceMidRunEndsTheRunThere) {
   // 1e12 N on a 1.2 kg link: MuJoCo flags the acceleration and resets the
   // state, which the run must report rather than track on from q = 0.
-  const RunResult run = runClosedLoop(
+  const RunResult run = runAssembled(
       loadConfig(kDisturbance, {"duration_s=2.5", "task.score_from_s=0",
                                 "disturbance.pushes=[{\"start_s\": 1.0, \"duration_s\": 0.1, "
                                 "\"force_n\": [1e12, 0, 0]}]"}));
@@ -86,7 +87,7 @@ TEST(ClosedLoop, PlantDivergenceMidRunEndsTheRunThere) {
 }
 
 TEST(ClosedLoop, OneMicrosecondWallClockBudgetMissesEveryCycle) {
-  const RunResult run = runClosedLoop(shortCircle(
+  const RunResult run = runAssembled(shortCircle(
       0.3, {"task.score_from_s=0", "solver.budget.mode=wall_clock", "solver.budget.wall_us=1"}));
   ASSERT_EQ(run.metrics["status"], "ok");
   EXPECT_EQ(run.metrics["cycles"], 300);
@@ -102,7 +103,7 @@ TEST(ClosedLoop, FeedbackActsOnLateSolutionsOnly) {
                                         "solver.budget.iterations=2"};
   auto run = [&](std::vector<std::string> extra) {
     extra.insert(extra.begin(), ddp.begin(), ddp.end());
-    return runClosedLoop(shortCircle(0.3, extra));
+    return runAssembled(shortCircle(0.3, extra));
   };
   // On time, x0 of the solution is the measured state: the term is zero.
   const RunResult on_time = run({}), on_time_fb = run({"solver.feedback=true"});
@@ -138,7 +139,7 @@ TEST(ClosedLoop, FeedbackOnALateSolutionActsAsTheOnTimeSolveWould) {
                  {"duration_s=1", "task.score_from_s=0", "solver.name=ddp",
                   "disturbance.pushes=[{\"start_s\": 0.5, \"duration_s\": 0.2, "
                   "\"force_n\": [0, 30, 0]}]"});
-    return runClosedLoop(loadConfig(kDisturbance, extra));
+    return runAssembled(loadConfig(kDisturbance, extra));
   };
   const RunResult on_time = run({"solver.budget.iterations=1"});
   const RunResult late = run({"solver.budget.mode=wall_clock", "solver.budget.wall_us=1"});
@@ -153,7 +154,7 @@ TEST(ClosedLoop, FeedbackOnALateSolutionActsAsTheOnTimeSolveWould) {
 
 TEST(ClosedLoop, EqualComputeRunsItsCalibratedCountAsAFixedCountUntilItsFirstLateSolve) {
   const RunResult equal =
-      runClosedLoop(shortCircle(0.3, {"task.score_from_s=0", "solver.budget.mode=equal_compute",
+      runAssembled(shortCircle(0.3, {"task.score_from_s=0", "solver.budget.mode=equal_compute",
                                       "solver.budget.wall_us=300"}));
   ASSERT_EQ(equal.metrics["status"], "ok");
   const nlohmann::json& calibration = equal.metrics["budget"]["calibration"];
@@ -166,7 +167,7 @@ TEST(ClosedLoop, EqualComputeRunsItsCalibratedCountAsAFixedCountUntilItsFirstLat
 
   // A late solve's solution reaches the plant a cycle late, so the runs part
   // after the first miss (which cycle that is depends on the machine).
-  const RunResult fixed = runClosedLoop(shortCircle(
+  const RunResult fixed = runAssembled(shortCircle(
       0.3, {"task.score_from_s=0", "solver.budget.iterations=" + std::to_string(count)}));
   ASSERT_EQ(equal.cycles.size(), fixed.cycles.size());
   size_t i = 0;
@@ -184,11 +185,11 @@ TEST(ClosedLoop, EqualComputeDeliversALateSolveACycleLateAsWallClockDoes) {
   // 1 us: the count is 1 and every solve is late, as with a 1 us wall-clock
   // budget, whose solves stop after their first iteration.
   auto run = [](const std::string& mode) {
-    return runClosedLoop(shortCircle(0.3, {"task.score_from_s=0", "solver.budget.mode=" + mode,
+    return runAssembled(shortCircle(0.3, {"task.score_from_s=0", "solver.budget.mode=" + mode,
                                            "solver.budget.wall_us=1"}));
   };
   const RunResult equal = run("equal_compute"), wall_clock = run("wall_clock");
-  const RunResult on_time = runClosedLoop(
+  const RunResult on_time = runAssembled(
       shortCircle(0.3, {"task.score_from_s=0", "solver.budget.iterations=1"}));
   ASSERT_EQ(equal.metrics["budget"]["iterations"], 1);
   EXPECT_EQ(equal.metrics["deadline_misses"], 300);
@@ -200,7 +201,7 @@ TEST(ClosedLoop, EqualComputeDeliversALateSolveACycleLateAsWallClockDoes) {
 TEST(ClosedLoop, EqualComputeCalibratesOnAPilotsProblemsAroundTheTaskStart) {
   // Starts at 2 s: the pilot runs to 2.5 s and is sampled over its last 2 s.
   const RunResult run =
-      runClosedLoop(shortCircle(2.5, {"solver.budget.mode=equal_compute",
+      runAssembled(shortCircle(2.5, {"solver.budget.mode=equal_compute",
                                       "solver.budget.wall_us=300"}));
   ASSERT_EQ(run.metrics["status"], "ok");
   const nlohmann::json& c = run.metrics["budget"]["calibration"];
@@ -225,7 +226,7 @@ TEST(ClosedLoop, EqualComputeCalibratesOnAPilotsProblemsAroundTheTaskStart) {
 }
 
 TEST(ClosedLoop, EveryRunFitsItsPerIterationCostOnItsOwnProblemsAfterTheRun) {
-  const RunResult run = runClosedLoop(shortCircle(0.3, {"task.score_from_s=0"}));
+  const RunResult run = runAssembled(shortCircle(0.3, {"task.score_from_s=0"}));
   const nlohmann::json& fit = run.metrics["per_iteration_fit"];
   EXPECT_EQ(fit["from"], "post_run");
   EXPECT_EQ(fit["quantile"], 0.5);
@@ -237,7 +238,7 @@ TEST(ClosedLoop, EveryRunFitsItsPerIterationCostOnItsOwnProblemsAfterTheRun) {
   // The solver diverges on cycle 0's problem, the only one the run reached:
   // no problem is timed and the fit is null, with the reason.
   const RunResult diverged =
-      runClosedLoop(shortCircle(2.1, {"solver.params.alpha=1e30", "solver.warmup_iterations=0"}));
+      runAssembled(shortCircle(2.1, {"solver.params.alpha=1e30", "solver.warmup_iterations=0"}));
   const nlohmann::json& none = diverged.metrics["per_iteration_fit"];
   EXPECT_EQ(none["problems"], 0);
   EXPECT_EQ(none["skipped"], 1);
@@ -246,7 +247,7 @@ TEST(ClosedLoop, EveryRunFitsItsPerIterationCostOnItsOwnProblemsAfterTheRun) {
 }
 
 TEST(ClosedLoop, PushResponsesAreMeasuredAgainstTheUndisturbedRun) {
-  const RunResult run = runClosedLoop(
+  const RunResult run = runAssembled(
       loadConfig(kDisturbance, {"duration_s=3", "task.score_from_s=0",
                                 "disturbance.pushes=[{\"start_s\": 0.5, \"duration_s\": 0.5, "
                                 "\"force_n\": [0, 30, 0]}]"}));

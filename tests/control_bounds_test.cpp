@@ -23,8 +23,9 @@ std::string inputError(const std::vector<std::string>& overrides) {
 TEST(ControlBounds, TheConfigTakesTheCtrlrangeOrPerJointLimits) {
   EXPECT_FALSE(loadConfig(kCircle).ocp.control_bounds.enabled());
   const Config ctrlrange = loadConfig(kCircle, {"constraints.torque.enabled=true"});
-  EXPECT_EQ(ctrlrange.ocp.control_bounds.lower, ctrlrange.arm->torqueLower());
-  EXPECT_EQ(ctrlrange.ocp.control_bounds.upper, ctrlrange.arm->torqueUpper());
+  const Assembly a = assemble(ctrlrange);
+  EXPECT_EQ(ctrlrange.ocp.control_bounds.lower, a.arm->torqueLower());
+  EXPECT_EQ(ctrlrange.ocp.control_bounds.upper, a.arm->torqueUpper());
   const Config own = loadConfig(
       kCircle, {"constraints.torque.enabled=true",
                 "constraints.torque.limits_nm=[100, [-50, 60], 30, 30, 20, 10, [0, 5]]"});

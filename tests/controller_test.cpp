@@ -18,19 +18,21 @@ using test::shortCircle;
 const std::string kWall = std::string(MPC_SOURCE_DIR) + "/configs/circle-wall.json";
 
 Vec restState(const Config& c) {
-  Vec x = Vec::Zero(2 * c.arm->nv());
-  x.head(c.arm->nv()) = c.initial_q;
+  const long nv = c.initial_q.size();
+  Vec x = Vec::Zero(2 * nv);
+  x.head(nv) = c.initial_q;
   return x;
 }
 
 // The closed loop's plant alone (exact sensing and actuation, the defaults),
 // driven by a controller of the test's: the torques it applies per cycle, nv
 // each, as RunResult::torques_nm holds them.
-std::vector<double> torquesOfAPlantDrivenBy(const Config& c, Controller& controller) {
-  const mjModel* m = c.plant_arm->mj();
-  MjDataPtr plant = c.plant_arm->makeData();
+std::vector<double> torquesOfAPlantDrivenBy(const Config& c, const Assembly& a,
+                                            Controller& controller) {
+  const mjModel* m = a.plant_arm->mj();
+  MjDataPtr plant = a.plant_arm->makeData();
   mjData* d = plant.get();
-  const int nv = c.arm->nv();
+  const int nv = a.arm->nv();
   mju_copy(d->qpos, c.initial_q.data(), nv);
   mj_forward(m, d);
   controller.reset(restState(c));
@@ -41,7 +43,7 @@ std::vector<double> torquesOfAPlantDrivenBy(const Config& c, Controller& control
     x.head(nv) = Eigen::Map<const Vec>(d->qpos, nv);
     x.tail(nv) = Eigen::Map<const Vec>(d->qvel, nv);
     Vec u = controller.update(i * m->opt.timestep, x);
-    u = u.cwiseMax(c.arm->torqueLower()).cwiseMin(c.arm->torqueUpper());
+    u = u.cwiseMax(a.arm->torqueLower()).cwiseMin(a.arm->torqueUpper());
     torques.insert(torques.end(), u.data(), u.data() + nv);
     mju_copy(d->ctrl, u.data(), nv);
     mj_step2(m, d);
@@ -55,10 +57,11 @@ TEST(Controller, UpdateGivesTheTorqueTheClosedLoopApplies) {
         {"task.score_from_s=0", "solver.name=ddp", "solver.budget.iterations=2",
          "solver.feedback=true"}}) {
     const Config c = shortCircle(0.3, solver);
-    const RunResult run = runClosedLoop(c);
+    const Assembly a = assemble(c);
+    const RunResult run = runClosedLoop(c, a);
     ASSERT_EQ(run.metrics["status"], "ok");
-    Controller controller(c);
-    const std::vector<double> torques = torquesOfAPlantDrivenBy(c, controller);
+    Controller controller(c, a);
+    const std::vector<double> torques = torquesOfAPlantDrivenBy(c, a, controller);
     ASSERT_EQ(torques.size(), run.torques_nm.size()) << solver.back();
     for (size_t i = 0; i < torques.size(); ++i)
       ASSERT_EQ(torques[i], run.torques_nm[i]) << solver.back() << ", entry " << i;
@@ -89,7 +92,8 @@ TEST(Controller, ResetRepeatsTheFirstRunExactly) {
     const Config c = loadConfig(file, {"solver.name=" + name, "task.start_s=0",
                                        "solver.warmup_iterations=50"});
     const Vec x0 = restState(c);
-    Controller controller(c), fresh(c);
+    const Assembly a = assemble(c);
+    Controller controller(c, a), fresh(c, a);
     fresh.reset(x0);
     const std::vector<Vec> expected = controls(fresh, x0, 40);
     controller.reset(x0);
@@ -105,15 +109,16 @@ TEST(Controller, ResetRepeatsTheFirstRunExactly) {
 TEST(Controller, AnOnTimeSolutionIsDeliveredAtOnceALateOneACycleLate) {
   const Config on_time_config = shortCircle(0.3, {"task.start_s=0"});
   const Vec x0 = restState(on_time_config);
-  Controller on_time(on_time_config);
+  Controller on_time(on_time_config, assemble(on_time_config));
   on_time.reset(x0);
   const Vec& u = on_time.update(0, stateAt(x0, 1));
   EXPECT_EQ(u, on_time.trajectory().us[0]);
   EXPECT_EQ(on_time.delivered(), on_time.trajectory().us[0]);
 
   // 1 us: every solve is late; the plant gets the solution before it.
-  Controller late(shortCircle(0.3, {"task.start_s=0", "solver.budget.mode=wall_clock",
-                                    "solver.budget.wall_us=1"}));
+  const Config late_config = shortCircle(
+      0.3, {"task.start_s=0", "solver.budget.mode=wall_clock", "solver.budget.wall_us=1"});
+  Controller late(late_config, assemble(late_config));
   late.reset(x0);
   const Vec before = late.delivered();
   const Vec u_late = late.update(0, stateAt(x0, 1));
@@ -128,7 +133,7 @@ TEST(Controller, FeedbackCorrectsALateSolutionForTheNewState) {
                                      "solver.budget.mode=wall_clock", "solver.budget.wall_us=1",
                                      "solver.feedback=true"});
   const Vec x0 = restState(c);
-  Controller late(c);
+  Controller late(c, assemble(c));
   late.reset(x0);
   ASSERT_FALSE(late.solver().feedbackGains().empty());
   const Vec u0 = late.delivered(), solution_x0 = late.trajectory().xs[0];
@@ -143,7 +148,8 @@ TEST(Controller, FeedbackCorrectsALateSolutionForTheNewState) {
 TEST(Controller, BadInputAndCallsOutOfOrderThrow) {
   const Config c = shortCircle(0.3, {"solver.warmup_iterations=0"});
   const Vec x0 = restState(c);
-  Controller controller(c);
+  const Assembly a = assemble(c);
+  Controller controller(c, a);
   EXPECT_THROW(controller.update(0, x0), std::logic_error) << "before reset()";
   EXPECT_THROW(controller.lastSolve(), std::logic_error) << "no solve yet";
   EXPECT_EQ(controller.reset(x0), nullptr) << "warm-up skipped";
@@ -157,7 +163,8 @@ TEST(Controller, BadInputAndCallsOutOfOrderThrow) {
   EXPECT_NO_THROW(controller.update(0, x0));
   EXPECT_EQ(controller.lastSolve().iterations, 8);
 
-  Controller equal(shortCircle(0.3, {"solver.budget.mode=equal_compute"}));
+  const Config equal_config = shortCircle(0.3, {"solver.budget.mode=equal_compute"});
+  Controller equal(equal_config, assemble(equal_config));
   equal.reset(x0);
   EXPECT_THROW(equal.update(0, x0), std::logic_error) << "no calibrated count";
   EXPECT_THROW(equal.setIterations(0), std::invalid_argument);
@@ -167,21 +174,22 @@ TEST(Controller, BadInputAndCallsOutOfOrderThrow) {
 
   SolverConfig unknown = c.solver;
   unknown.name = "sqp";
-  EXPECT_THROW(Controller(c, unknown), std::invalid_argument);
+  EXPECT_THROW(Controller(c, a, unknown), std::invalid_argument);
 }
 
 TEST(Controller, APosedProblemSolvesAsAFreshSolverWould) {
   // What the calibration times: the same solve whatever was solved before.
   const Config c = shortCircle(0.3, {"task.start_s=0"});
   const Vec x0 = restState(c);
-  Controller controller(c);
+  const Assembly a = assemble(c);
+  Controller controller(c, a);
   controller.reset(x0);
   const SampledProblem problem{0.1, stateAt(x0, 5), controller.trajectory()};
   controls(controller, x0, 10);
   controller.pose(problem);
   const double cost = controller.solve(Budget{5, 0, 0}).cost;
   const Trajectory solution = controller.trajectory();
-  Controller fresh(c);
+  Controller fresh(c, a);
   fresh.pose(problem);
   EXPECT_EQ(fresh.solve(Budget{5, 0, 0}).cost, cost);
   EXPECT_EQ(fresh.trajectory().us, solution.us);

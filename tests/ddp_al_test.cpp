@@ -5,9 +5,9 @@
 #include <iostream>
 
 #include "harness/app/config.h"
-#include "harness/loop/open_loop.h"
 #include "solvers/registry.h"
 #include "tests/constraint_support.h"
+#include "tests/harness_support.h"
 #include "tests/support.h"
 
 namespace mpc {
@@ -31,7 +31,7 @@ TEST(DdpAl, ParametersAreCheckedAndDdpsPassThrough) {
 TEST(DdpAl, WithAnInactiveConstraintItsIteratesAreDdpBoxs) {
   const Config c = loadConfig(test::kWall, {"constraints[0].planes=[{\"normal\": [0, 0, -1], "
                                             "\"offset_m\": 10}]"});
-  OpenLoopProblem p = openLoopProblem(c);
+  OpenLoopProblem p = test::openLoopAssembled(c);
   Trajectory a = p.guess, b = p.guess;
   const SolveResult ra = makeSolver("ddp-box")->solve(p.ocp, a, Budget{10});
   const SolveResult rb = makeSolver("ddp-al")->solve(p.ocp, b, Budget{10});
@@ -51,8 +51,8 @@ TEST(DdpAl, AnotherModelsProblemWithTheSameRowsStartsAfresh) {
   const std::string plane =
       "constraints=[{\"type\": \"ee_half_spaces\", \"planes\": [{\"normal\": [0, 0, 1], "
       "\"offset_m\": -10}]}]";
-  OpenLoopProblem iiwa = openLoopProblem(loadConfig(test::kWall, {plane}));
-  OpenLoopProblem ur5e = openLoopProblem(
+  OpenLoopProblem iiwa = test::openLoopAssembled(loadConfig(test::kWall, {plane}));
+  OpenLoopProblem ur5e = test::openLoopAssembled(
       loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/ur5e.json", {plane}));
   auto reused = makeSolver("ddp-al"), fresh = makeSolver("ddp-al");
   Trajectory a = iiwa.guess;
@@ -87,7 +87,7 @@ class AugmentedLagrangianDerivatives : public testing::TestWithParam<test::Const
 // the last calcDiff (ddp-al's) and the adjoint gradient (agd-al's) are L's,
 // against central differences.
 TEST_P(AugmentedLagrangianDerivatives, GradientsAreTheMeritsBothWays) {
-  OpenLoopProblem p = openLoopProblem(loadConfig(GetParam().config, GetParam().overrides));
+  OpenLoopProblem p = test::openLoopAssembled(loadConfig(GetParam().config, GetParam().overrides));
   Trajectory t = p.guess;
   AugmentedLagrangian al(1);
   updatedAtTheUnconstrainedOptimum(p, t, al);
@@ -128,7 +128,7 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, AugmentedLagrangianDerivatives,
 // lambda + mu g = 0: against second differences of the trial penalty.
 TEST(AugmentedLagrangian, GaussNewtonIsThePenaltysHessianOnLinearRows) {
   const test::ConstrainedProblem joint = test::constrainedProblems()[1];
-  OpenLoopProblem p = openLoopProblem(loadConfig(joint.config, joint.overrides));
+  OpenLoopProblem p = test::openLoopAssembled(loadConfig(joint.config, joint.overrides));
   Trajectory t = p.guess;
   AugmentedLagrangian al(1);
   updatedAtTheUnconstrainedOptimum(p, t, al);
@@ -164,7 +164,7 @@ class DdpAlOpenLoop : public testing::TestWithParam<test::ConstrainedProblem> {}
 // iterations (measured: wall +0.8 % at 7.7e-4 m, joint limit +0.5 % at 0),
 // and converged (|dL/dU| <= 1e-9) to the optimum in 12 and 21 iterations.
 TEST_P(DdpAlOpenLoop, ReachesIpoptsConstrainedOptimum) {
-  OpenLoopProblem p = openLoopProblem(loadConfig(GetParam().config, GetParam().overrides));
+  OpenLoopProblem p = test::openLoopAssembled(loadConfig(GetParam().config, GetParam().overrides));
   Trajectory ipopt = p.guess;
   ASSERT_EQ(makeSolver("ipopt")->solve(p.ocp, ipopt, Budget{300, 0, 1e-9}).status,
             SolveStatus::Converged);

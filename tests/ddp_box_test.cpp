@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "harness/app/config.h"
+#include "harness/loop/assembly.h"
 #include "harness/loop/scenario.h"
 #include "solvers/registry.h"
 #include "support.h"
@@ -89,12 +90,13 @@ TEST(DdpBox, ClampedJointsGetNoFeedbackAndEveryIterateIsFeasible) {
 TEST(DdpBox, ReachesIpoptsBoundedOptimumWithinOnePercentOnTheScenario) {
   const Config c = loadConfig(kTorqueLimited);
   ASSERT_TRUE(c.ocp.control_bounds.enabled());
-  Vec x0 = Vec::Zero(2 * c.arm->nv());
-  x0.head(c.arm->nv()) = c.initial_q;
+  const Assembly a = assemble(c);
+  Vec x0 = Vec::Zero(2 * a.arm->nv());
+  x0.head(a.arm->nv()) = c.initial_q;
   double t0 = c.task.start_s;
   int active_problems = 0;
   for (int problem = 0; problem < 5; ++problem, t0 += c.ocp.horizon * c.ocp.dt_s) {
-    Ocp ocp(c.dynamics, c.ocp);
+    Ocp ocp(a.dynamics, c.ocp);
     ocp.setInitialState(x0);
     setNodeTargets(ocp, c.task, t0);
     const Trajectory guess = Trajectory::constant(ocp, ocp.gravity(x0.head(ocp.nu())));

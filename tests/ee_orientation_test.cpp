@@ -177,7 +177,7 @@ TEST(EeOrientationClosedLoop, AgdAndDdpStayFiniteWithTheTermOn) {
     std::vector<std::string> overrides = {"ocp.weights.ee_orientation=1", "task.start_s=0.1",
                                           "task.score_from_s=0"};
     overrides.insert(overrides.end(), solver.begin(), solver.end());
-    const RunResult run = runClosedLoop(test::shortCircle(0.3, overrides));
+    const RunResult run = test::runAssembled(test::shortCircle(0.3, overrides));
     ASSERT_EQ(run.metrics["status"], "ok");
     EXPECT_EQ(run.metrics["cycles"], 300);
     const nlohmann::json& cost = run.metrics["running_cost"];
@@ -187,7 +187,7 @@ TEST(EeOrientationClosedLoop, AgdAndDdpStayFiniteWithTheTermOn) {
     for (const CycleRecord& c : run.cycles) ASSERT_TRUE(std::isfinite(c.cost.total()));
   }
   // Off (the default), the metrics keep their columns.
-  const RunResult off = runClosedLoop(test::shortCircle(0.05, {"task.score_from_s=0"}));
+  const RunResult off = test::runAssembled(test::shortCircle(0.05, {"task.score_from_s=0"}));
   EXPECT_FALSE(off.metrics["running_cost"].contains("ee_orientation"));
 }
 

@@ -6,6 +6,9 @@
 #include <vector>
 
 #include "harness/app/config.h"
+#include "harness/loop/assembly.h"
+#include "harness/loop/closed_loop.h"
+#include "harness/loop/open_loop.h"
 
 namespace mpc::test {
 
@@ -17,6 +20,16 @@ inline const std::string kDisturbance = std::string(MPC_SOURCE_DIR) + "/configs/
 inline Config shortCircle(double duration_s, std::vector<std::string> overrides = {}) {
   overrides.insert(overrides.begin(), "duration_s=" + std::to_string(duration_s));
   return loadConfig(kCircle, overrides);
+}
+
+// config's closed loop on what assemble(config) builds, as `mpcbench run` runs it.
+inline RunResult runAssembled(const Config& config, const RunOptions& options = {}) {
+  return runClosedLoop(config, assemble(config), options);
+}
+
+// config's open-loop problem on what assemble(config) builds.
+inline OpenLoopProblem openLoopAssembled(const Config& config) {
+  return openLoopProblem(config, assemble(config));
 }
 
 // Whether dir holds a result file's temporary (see writeFilesAtomically).

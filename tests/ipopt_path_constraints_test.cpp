@@ -3,9 +3,9 @@
 #include <Eigen/QR>
 
 #include "harness/app/config.h"
-#include "harness/loop/open_loop.h"
 #include "solvers/registry.h"
 #include "tests/constraint_support.h"
+#include "tests/harness_support.h"
 
 namespace mpc {
 namespace {
@@ -30,7 +30,7 @@ Vec flat(const std::vector<Vec>& v) {
 // multipliers (least squares on the active rows), not Ipopt's: primal
 // feasibility, stationarity grad J + G_A^T nu = 0, nu >= 0, nu_i g_i = 0.
 TEST_P(IpoptPathConstraints, KktConditionsHoldAtTheConstrainedOptimum) {
-  OpenLoopProblem p = openLoopProblem(loadConfig(GetParam().config, GetParam().overrides));
+  OpenLoopProblem p = test::openLoopAssembled(loadConfig(GetParam().config, GetParam().overrides));
   Ocp& ocp = p.ocp;
   Trajectory t = p.guess;
   const SolveResult r = makeSolver("ipopt")->solve(ocp, t, Budget{300, 0, 1e-10});

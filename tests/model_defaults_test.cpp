@@ -69,7 +69,7 @@ TEST(ModelDefaults, StateWeightsFollowTheChainRule) {
   const double iiwa[] = {20, 20, 20, 10, 10, 10, 10};
   for (const char* name : {"iiwa14_authors", "iiwa14", "panda", "ur5e"}) {
     const Config c = parseConfig(model(name), kConfigs);
-    const int n = c.arm->nv();
+    const int n = static_cast<int>(c.initial_q.size());
     Vec rule(2 * n);
     for (int i = 0; i < n; ++i) {
       rule[i] = iiwa[static_cast<int>(std::lround(6.0 * i / (n - 1)))];

@@ -12,6 +12,7 @@ namespace mpc {
 namespace {
 
 using test::kCircle;
+using test::runAssembled;
 using test::shortCircle;
 
 // g(q): the torque that holds model still at q (MuJoCo's bias force at v = 0).
@@ -35,7 +36,8 @@ const char* const kPayload[] = {"plant.payload_kg=2.5", "plant.payload_offset_m=
 
 TEST(Plant, DefaultsLeaveThePlantTheOcpsOwnModel) {
   const Config c = loadConfig(kCircle);
-  EXPECT_EQ(c.plant_arm, c.arm);
+  const Assembly a = assemble(c);
+  EXPECT_EQ(a.plant_arm, a.arm);
   EXPECT_EQ(c.plant.model, c.model);
   const nlohmann::json plant = toJson(c)["plant"];
   EXPECT_EQ(plant["payload_kg"], 0.0);
@@ -45,9 +47,10 @@ TEST(Plant, DefaultsLeaveThePlantTheOcpsOwnModel) {
 
 TEST(Plant, PayloadAddsItsWeightTimesItsLeverArmToTheGravityTorqueAtRest) {
   const Config c = loadConfig(kCircle, {kPayload[0], kPayload[1]});
-  const ArmModel& plant = *c.plant_arm;
+  const Assembly a = assemble(c);
+  const ArmModel& plant = *a.plant_arm;
   const Vec q = c.initial_q;
-  const Vec difference = holdingTorque(plant, q) - holdingTorque(*c.arm, q);
+  const Vec difference = holdingTorque(plant, q) - holdingTorque(*a.arm, q);
 
   // The point's world position and each joint's axis and anchor at q.
   MjDataPtr d = plant.makeData();
@@ -79,7 +82,8 @@ TEST(Plant, PayloadAddsItsWeightTimesItsLeverArmToTheGravityTorqueAtRest) {
 
 TEST(Plant, PayloadAddsAPointMassesInertiaAndTheOcpKeepsItsOwn) {
   const Config c = loadConfig(kCircle, {kPayload[0], kPayload[1]});
-  const ArmModel& plant = *c.plant_arm;
+  const Assembly a = assemble(c);
+  const ArmModel& plant = *a.plant_arm;
   const Vec q = c.initial_q;
   // A point mass m at p adds m Jp^T Jp to the joint-space inertia.
   MjDataPtr d = plant.makeData();
@@ -92,17 +96,18 @@ TEST(Plant, PayloadAddsAPointMassesInertiaAndTheOcpKeepsItsOwn) {
                               Eigen::Vector3d(0.05, -0.02, 0.1);
   Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jp(3, plant.nv());
   mj_jac(plant.mj(), d.get(), jp.data(), nullptr, point.data(), body);
-  const Mat added = massMatrix(plant, q) - massMatrix(*c.arm, q);
+  const Mat added = massMatrix(plant, q) - massMatrix(*a.arm, q);
   // To the rounding of the new principal axes (mju_eig3's iterations).
   EXPECT_LT((added - 2.5 * jp.transpose() * jp).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_DOUBLE_EQ(plant.mj()->body_subtreemass[0], c.arm->mj()->body_subtreemass[0] + 2.5);
-  EXPECT_EQ(c.arm->mj()->body_mass[body], loadConfig(kCircle).arm->mj()->body_mass[body]);
+  EXPECT_DOUBLE_EQ(plant.mj()->body_subtreemass[0], a.arm->mj()->body_subtreemass[0] + 2.5);
+  EXPECT_EQ(a.arm->mj()->body_mass[body], assemble(loadConfig(kCircle)).arm->mj()->body_mass[body]);
 }
 
 TEST(Plant, FrictionDampingAndArmatureAreAddedInThePlantOnly) {
   const Config c = loadConfig(kCircle, {"plant.frictionloss=0.5", "plant.damping=[1,2,3,4,5,6,7]",
                                         "plant.armature=0.1"});
-  const mjModel *plant = c.plant_arm->mj(), *ocp = c.arm->mj();
+  const Assembly a = assemble(c);
+  const mjModel *plant = a.plant_arm->mj(), *ocp = a.arm->mj();
   for (int k = 0; k < 7; ++k) {
     EXPECT_EQ(plant->dof_frictionloss[k], ocp->dof_frictionloss[k] + 0.5);
     EXPECT_EQ(plant->dof_damping[k], ocp->dof_damping[k] + k + 1);
@@ -113,21 +118,22 @@ TEST(Plant, FrictionDampingAndArmatureAreAddedInThePlantOnly) {
 
 TEST(Plant, OcpMassScaleScalesTheOcpsGravityTorqueWhileThePlantKeepsTheTrueOne) {
   const Config c = loadConfig(kCircle, {"plant.ocp_mass_scale=1.2"});
-  const Config truth = loadConfig(kCircle);
-  const Vec g_plant = holdingTorque(*c.plant_arm, c.initial_q);
+  const Assembly a = assemble(c), truth = assemble(loadConfig(kCircle));
+  const Vec g_plant = holdingTorque(*a.plant_arm, c.initial_q);
   EXPECT_EQ(g_plant, holdingTorque(*truth.arm, c.initial_q));
-  EXPECT_LT((holdingTorque(*c.arm, c.initial_q) - 1.2 * g_plant).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_EQ(&c.dynamics->model(), c.arm.get());
+  EXPECT_LT((holdingTorque(*a.arm, c.initial_q) - 1.2 * g_plant).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(&a.dynamics->model(), a.arm.get());
 }
 
 TEST(Plant, PlantModelIsItsOwnFileUnderTheOcpsModel) {
   const Config c = loadConfig(kCircle, {"plant.model=../problems/models/iiwa14.xml"});
-  EXPECT_NE(c.plant_arm->path().find("iiwa14.xml"), std::string::npos);
-  EXPECT_NE(c.arm->path().find("iiwa14_authors.xml"), std::string::npos);
-  EXPECT_NE(c.plant_arm->mj()->body_mass[7], c.arm->mj()->body_mass[7]);
-  EXPECT_EQ(toJson(c)["plant"]["model"], c.plant_arm->path());
+  const Assembly a = assemble(c);
+  EXPECT_NE(a.plant_arm->path().find("iiwa14.xml"), std::string::npos);
+  EXPECT_NE(a.arm->path().find("iiwa14_authors.xml"), std::string::npos);
+  EXPECT_NE(a.plant_arm->mj()->body_mass[7], a.arm->mj()->body_mass[7]);
+  EXPECT_EQ(toJson(c)["plant"]["model"], a.plant_arm->path());
   const RunResult run =
-      runClosedLoop(shortCircle(0.3, {"plant.model=../problems/models/iiwa14.xml"}));
+      runAssembled(shortCircle(0.3, {"plant.model=../problems/models/iiwa14.xml"}));
   EXPECT_EQ(run.metrics["status"], "ok");
 }
 
@@ -147,12 +153,13 @@ TEST(Plant, PlantModelWithOtherDofsIsRefusedNamingTheKey) {
 
 TEST(Plant, TimestepRetimesThePlantAndTheOcpsModelAndKeepsTheOcpsDtAndHorizon) {
   const Config c = loadConfig(kCircle, {"plant.timestep_s=0.00025", "plant.payload_kg=1"});
-  EXPECT_EQ(c.plant_arm->mj()->opt.timestep, 0.00025);
-  EXPECT_EQ(c.arm->mj()->opt.timestep, 0.00025);
+  const Assembly a = assemble(c);
+  EXPECT_EQ(a.plant_arm->mj()->opt.timestep, 0.00025);
+  EXPECT_EQ(a.arm->mj()->opt.timestep, 0.00025);
   EXPECT_EQ(c.ocp.dt_s, 0.04);
   EXPECT_EQ(c.ocp.horizon, 5);
   EXPECT_EQ(loadConfig(kCircle).plant.timestep_s, 0.001);  // the model's own by default
-  const RunResult run = runClosedLoop(shortCircle(0.05, {"plant.timestep_s=0.0005"}));
+  const RunResult run = runAssembled(shortCircle(0.05, {"plant.timestep_s=0.0005"}));
   EXPECT_EQ(run.metrics["status"], "ok");
   EXPECT_EQ(run.metrics["cycles"], 100);
   EXPECT_EQ(run.metrics["plant_timestep_s"], 0.0005);
@@ -233,8 +240,8 @@ TEST(Plant, TorqueDelayAppliesTheUndelayedTorquesDCyclesLater) {
   const std::vector<std::string> blind = {"plant.measurement_delay_cycles=400"};
   std::vector<std::string> delayed = blind;
   delayed.push_back("plant.torque_delay_cycles=3");
-  const RunResult now = runClosedLoop(shortCircle(0.3, blind));
-  const RunResult later = runClosedLoop(shortCircle(0.3, delayed));
+  const RunResult now = runAssembled(shortCircle(0.3, blind));
+  const RunResult later = runAssembled(shortCircle(0.3, delayed));
   ASSERT_EQ(now.metrics["status"], "ok");
   ASSERT_EQ(later.metrics["status"], "ok");
   ASSERT_EQ(now.cycles.size(), 300u);
@@ -254,12 +261,12 @@ TEST(Plant, TorqueDelayAppliesTheUndelayedTorquesDCyclesLater) {
 
 TEST(Plant, SeededNoiseRunsAreReproducibleAndTheSeedMatters) {
   auto run = [](int seed) {
-    return runClosedLoop(shortCircle(0.3, {"plant.q_noise_std=0.001", "plant.v_noise_std=0.01",
+    return runAssembled(shortCircle(0.3, {"plant.q_noise_std=0.001", "plant.v_noise_std=0.01",
                                            "plant.torque_noise_std=0.5",
                                            "plant.seed=" + std::to_string(seed)}));
   };
   const RunResult a = run(1), b = run(1), c = run(2);
-  const RunResult exact = runClosedLoop(shortCircle(0.3));
+  const RunResult exact = runAssembled(shortCircle(0.3));
   ASSERT_EQ(a.cycles.size(), 300u);
   ASSERT_EQ(c.cycles.size(), 300u);
   EXPECT_EQ(a.metrics["tracking_error_mm"], b.metrics["tracking_error_mm"]);

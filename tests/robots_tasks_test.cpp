@@ -26,7 +26,8 @@ class DefaultTask : public ::testing::TestWithParam<Case> {};
 RunResult run(const std::string& model, const std::vector<std::string>& overrides) {
   std::vector<std::string> all = {"duration_s=3.5", "solver.warmup_iterations=2000"};
   all.insert(all.end(), overrides.begin(), overrides.end());
-  return runClosedLoop(loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/" + model + ".json", all));
+  return test::runAssembled(
+      loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/" + model + ".json", all));
 }
 
 TEST_P(DefaultTask, ClosedLoopTracksItWithoutDiverging) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "harness/app/config.h"
+#include "harness/loop/assembly.h"
 #include "harness/loop/scenario.h"
 #include "harness/loop/tasks/circle.h"
 #include "problems/costs/ee_orientation.h"
@@ -98,7 +99,7 @@ TEST(Scenario, TrajectoryOrientationsBecomeTheNodesOrientationReferences) {
                               {"task.type=trajectory", "task.file=trajectories/panda_eight.csv",
                                "ocp.weights.ee_orientation=1"});
   ASSERT_TRUE(c.task.motion->hasOrientation());
-  Ocp ocp(c.dynamics, c.ocp);
+  Ocp ocp(assemble(c).dynamics, c.ocp);
   const int N = ocp.horizon();
   const Term<EeOrientation> orientation = *ocp.term<EeOrientation>();
   auto reference = [&](int k) { return ocp.termData(orientation, k).reference(); };

@@ -128,7 +128,7 @@ TEST(Terms, ThePapersWeightsAndTheirListRunTheSameClosedLoop) {
   const Config listed = parse(circleWithList(list));
   ASSERT_FALSE(listed.paper_weights);
   ASSERT_EQ(listed.ocp.costs.size(), 3u);
-  const RunResult a = runClosedLoop(paper), b = runClosedLoop(listed);
+  const RunResult a = test::runAssembled(paper), b = test::runAssembled(listed);
   ASSERT_EQ(a.cycles.size(), b.cycles.size());
   for (size_t i = 0; i < a.cycles.size(); ++i) {
     ASSERT_EQ(a.cycles[i].ee_m, b.cycles[i].ee_m) << "cycle " << i;
@@ -150,13 +150,13 @@ TEST(Terms, AJointVelocityTermIsScoredUnderItsName) {
        {{"type", "ee_position"}, {"weight", 30}},
        {{"type", "torque_reg"}, {"weight", 1e-4}},
        {{"type", "joint_velocity"}, {"name", "damping"}, {"weight", 0.05}}}));
-  const RunResult run = runClosedLoop(c);
+  const RunResult run = test::runAssembled(c);
   ASSERT_TRUE(run.metrics["running_cost"].contains("damping")) << run.metrics["running_cost"];
   const double damping = run.metrics["running_cost"]["damping"];
   EXPECT_GT(damping, 0);
   EXPECT_LT(damping, run.metrics["running_cost"]["mean"].get<double>());
   const std::string csv = timeSeriesCsv(run.cycles, c.ocp.costs, run.torques_nm,
-                                        run.positions_rad, c.arm->nv());
+                                        run.positions_rad, static_cast<int>(c.initial_q.size()));
   const std::string header = csv.substr(0, csv.find('\n'));
   EXPECT_NE(header.find("running_cost,damping_cost,ee_tracking_cost,state_reg_cost,"
                         "torque_reg_cost,solve_time_us"),

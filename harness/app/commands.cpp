@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iterator>
 
+#include "harness/loop/assembly.h"
 #include "harness/loop/closed_loop.h"
 #include "harness/app/config.h"
 #include "harness/loop/open_loop.h"
@@ -35,7 +36,8 @@ RunOutput runCommand(const std::string& config_path, const std::vector<std::stri
                  config.solver.budget.iterations);
   RunOptions options;
   options.progress = progress;
-  RunResult run = runClosedLoop(config, options);
+  const Assembly assembly = assemble(config);
+  RunResult run = runClosedLoop(config, assembly, options);
   run.metrics["config"] = toJson(config);
   run.metrics["time_series"] = std::filesystem::path(result.time_series_path).filename().string();
   run.metrics["solver_roles"] = solverRoles(config.solver.name);
@@ -43,7 +45,7 @@ RunOutput runCommand(const std::string& config_path, const std::vector<std::stri
   // The CSV first: a metrics file that exists always has its time series.
   writeFilesAtomically({{result.time_series_path,
                          timeSeriesCsv(run.cycles, config.ocp.costs, run.torques_nm,
-                                       run.positions_rad, config.arm->nv())},
+                                       run.positions_rad, assembly.arm->nv())},
                         {result.metrics_path, run.metrics.dump(2) + "\n"}});
   result.metrics = std::move(run.metrics);
   return result;
@@ -70,7 +72,8 @@ std::string solveCommand(const std::string& config_path, const std::vector<std::
   const std::string path = out.empty() ? defaultOutputPath(config_path, "-solve") : out;
   checkOutputPath(path, "--out");
   const Config config = loadConfig(config_path, overrides);
-  nlohmann::json result = compareSolvers(config, solvers.empty() ? solverNames() : solvers);
+  nlohmann::json result =
+      compareSolvers(config, assemble(config), solvers.empty() ? solverNames() : solvers);
   result["config"] = toJson(config);
   writeFilesAtomically({{path, stampResult(result, "solve").dump(2) + "\n"}});
   return path;
@@ -135,7 +138,7 @@ std::string soakCommand(const std::string& config_path, std::vector<std::string>
   overrides.push_back("disturbance.pushes=" +
                       randomPushes(options.seed, base.task.start_s, base.duration_s).dump());
   const Config c = loadConfig(config_path, overrides);
-  nlohmann::json result = runSoak(c, options);
+  nlohmann::json result = runSoak(c, assemble(c), options);
   result["config"] = toJson(c);
   writeFilesAtomically({{out, stampResult(result, "soak").dump(2) + "\n"}});
   return runLabel(c) + ": " + result["status"].get<std::string>() + ", " +

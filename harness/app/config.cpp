@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "harness/app/model_defaults.h"
-#include "harness/loop/plant.h"
+#include "harness/loop/assembly.h"
 #include "problems/costs/terms.h"
 #include "problems/fields.h"
 #include "problems/keys.h"
@@ -74,18 +74,18 @@ FieldDoc described(const std::string& key, const std::string& default_text,
 }
 
 // The plant's model, after the OCP's model is loaded (the plant defaults to it).
-void readPlantModel(Params& o, const std::string& base_dir, Config& c) {
+void readPlantModel(Params& o, const std::string& base_dir, Config& c, Assembly& models) {
   PlantConfig& plant = c.plant;
   const std::string model_key = o.keyPath("model");
   plant.model = o.has("model") ? resolvePath(o.string("model", ""), base_dir) : c.model;
-  c.plant_arm = c.arm;
+  models.plant_arm = models.arm;
   if (plant.model == c.model) return;
   try {
-    c.plant_arm = ArmModel::load(plant.model, c.ee_site);
+    models.plant_arm = ArmModel::load(plant.model, c.ee_site);
   } catch (const std::exception& e) {
     fail(model_key, e.what());
   }
-  const mjModel *ocp = c.arm->mj(), *own = c.plant_arm->mj();
+  const mjModel *ocp = models.arm->mj(), *own = models.plant_arm->mj();
   if (own->nv != ocp->nv)
     fail(model_key, plant.model + " has " + std::to_string(own->nv) + " dofs, model " + c.model +
                         " " + std::to_string(ocp->nv));
@@ -95,44 +95,17 @@ void readPlantModel(Params& o, const std::string& base_dir, Config& c) {
                         c.model + " " + show(ocp->opt.timestep) + " s");
 }
 
-// The plant's edits, and the OCP model's, once every plant key is read and
-// before the dynamics provider is made (ocp_mass_scale edits the OCP's model).
-// Unedited, the plant shares the model it was loaded as.
-void editModels(Config& c) {
-  const PlantConfig& plant = c.plant;
-  const int nv = c.arm->nv();
-  const bool retimed = plant.timestep_s != c.arm->mj()->opt.timestep;
-  const bool edited = retimed || plant.payload_kg > 0 || (plant.frictionloss.array() > 0).any() ||
-                      (plant.damping.array() > 0).any() || (plant.armature.array() > 0).any();
-  if (edited) {
-    const std::shared_ptr<const ArmModel> base = c.plant_arm;
-    const int body = base->mj()->site_bodyid[base->eeSite()];
-    c.plant_arm = editedArm(*base, [&](mjModel* m) {
-      m->opt.timestep = plant.timestep_s;
-      if (plant.payload_kg > 0) addPointMass(m, body, plant.payload_kg, plant.payload_offset_m);
-      for (int k = 0; k < nv; ++k) {
-        m->dof_frictionloss[k] += plant.frictionloss[k];
-        m->dof_damping[k] += plant.damping[k];
-        m->dof_armature[k] += plant.armature[k];
-      }
-    });
-  }
-  if (plant.ocp_mass_scale != 1 || retimed)
-    c.arm = editedArm(*c.arm, [&](mjModel* m) {
-      m->opt.timestep = plant.timestep_s;
-      if (plant.ocp_mass_scale != 1) scaleMasses(m, plant.ocp_mass_scale);
-    });
-}
-
 // A per-dof row of the plant: one number for every dof or an array of nv.
-void perDofRow(FieldTable<Config>& t, const std::string& key, Vec PlantConfig::*member,
-               const std::string& unit, const std::string& doc) {
+void perDofRow(FieldTable<Config>& t, const Assembly& models, const std::string& key,
+               Vec PlantConfig::*member, const std::string& unit, const std::string& doc) {
   t.custom({key, 0, ">= 0, per dof", unit, doc, ""},
-           [=](Params& p, Config& c) { c.plant.*member = perDof(p, key, c.arm->nv()); },
+           [=, &models](Params& p, Config& c) {
+             c.plant.*member = perDof(p, key, models.arm->nv());
+           },
            [=](const Config& c, nlohmann::json& j) { j[key] = toJson(c.plant.*member); });
 }
 
-FieldTable<Config> plantTable(const std::string& base_dir) {
+FieldTable<Config> plantTable(const std::string& base_dir, Assembly& models) {
   FieldTable<Config> t;
   t.custom({"model", nullptr, "", "path",
             "the plant's own MuJoCo model (relative paths as `model`): same number of dofs and "
@@ -140,14 +113,14 @@ FieldTable<Config> plantTable(const std::string& base_dir) {
             "OCP keeps `model`. E.g. `../problems/models/iiwa14.xml` (Menagerie's inertials) "
             "under the authors' `iiwa14_authors.xml`: two published parameter sets of one arm",
             "`model`"},
-           [=](Params& p, Config& c) { readPlantModel(p, base_dir, c); },
+           [=, &models](Params& p, Config& c) { readPlantModel(p, base_dir, c, models); },
            [](const Config& c, nlohmann::json& j) { j["model"] = c.plant.model; });
   // One control cycle is one plant step and one step of the OCP's model's
   // clock, so a new timestep retimes both models; the OCP's dt_s and horizon
   // stay. The lower bound keeps a run's cycle records in memory.
   t.number("timestep_s", MPC_FIELD(plant.timestep_s),
            {"the model's `opt.timestep` (1 ms)",
-            [](const Config& c) { return c.arm->mj()->opt.timestep; }},
+            [&models](const Config&) { return models.arm->mj()->opt.timestep; }},
            in(1e-5, 0.1), "s",
            "the control cycle: the plant's integration step and the step of the OCP's model's "
            "clock, both set to it (0.1 ms is 10 kHz). The OCP's `ocp.dt_s` and `ocp.horizon` "
@@ -172,12 +145,12 @@ FieldTable<Config> plantTable(const std::string& base_dir) {
            [](const Config& c, nlohmann::json& j) {
              j["payload_offset_m"] = toJson(c.plant.payload_offset_m);
            });
-  perDofRow(t, "frictionloss", &PlantConfig::frictionloss, "N m",
+  perDofRow(t, models, "frictionloss", &PlantConfig::frictionloss, "N m",
             "dry joint friction (MuJoCo's `frictionloss`), added to the plant model's own: one "
             "number for every dof or an array of nv");
-  perDofRow(t, "damping", &PlantConfig::damping, "N m s/rad",
+  perDofRow(t, models, "damping", &PlantConfig::damping, "N m s/rad",
             "viscous joint damping, added to the plant model's own, per dof as `frictionloss`");
-  perDofRow(t, "armature", &PlantConfig::armature, "kg m^2",
+  perDofRow(t, models, "armature", &PlantConfig::armature, "kg m^2",
             "rotor inertia, added to the plant model's own, per dof as `frictionloss`");
   t.number("ocp_mass_scale", MPC_FIELD(plant.ocp_mass_scale), 1, positiveUpTo(100), "",
            "the OCP's link masses and inertias times this (the centres of mass stay); the plant "
@@ -207,7 +180,7 @@ FieldTable<Config> plantTable(const std::string& base_dir) {
 }
 
 // ocp.weights, the paper's terms (problems/costs/paper_terms.h).
-FieldTable<Config> paperWeightsTable() {
+FieldTable<Config> paperWeightsTable(const Assembly& models) {
   FieldTable<Config> t;
   const auto weight = [&](const std::string& key, double CostWeights::*member, double fallback,
                           const std::string& doc) {
@@ -249,16 +222,16 @@ FieldTable<Config> paperWeightsTable() {
                      ">= 0, nx = 2 nv entries", "",
                      "per-entry weights s of the state residual x - x_ref; required for a model "
                      "without defaults"),
-           [](Params& p, Config& c) {
+           [&models](Params& p, Config& c) {
              if (!p.has("state_w")) fail(p.keyPath("state_w"), noModelDefault(c));
              c.paper_weights->state_w =
-                 keys::nonNegativeVector(p, "state_w", Vec(), 2 * c.arm->nv());
+                 keys::nonNegativeVector(p, "state_w", Vec(), 2 * models.arm->nv());
            },
            [](const Config& c, nlohmann::json& j) { j["state_w"] = toJson(c.paper_weights->state_w); });
   t.custom(described("torque_w", "model's; else all `1`", ">= 0, nv entries", "",
                      "per-entry weights t of the torque residual u - g(q)"),
-           [](Params& p, Config& c) {
-             const int nv = c.arm->nv();
+           [&models](Params& p, Config& c) {
+             const int nv = models.arm->nv();
              c.paper_weights->torque_w = keys::nonNegativeVector(p, "torque_w", Vec::Ones(nv), nv);
            },
            [](const Config& c, nlohmann::json& j) {
@@ -274,8 +247,8 @@ FieldTable<Config> paperWeightsTable() {
 // ocp.costs, the open list: beside it ocp.weights may give only the model's
 // scales state_w and torque_w (a model's defaults file does), which the
 // entries default to.
-std::vector<Cost> parseCostList(Params& o, const Config& c) {
-  const int nv = c.arm->nv();
+std::vector<Cost> parseCostList(Params& o, const Config& c, const Assembly& models) {
+  const int nv = models.arm->nv();
   const nlohmann::json& weights = o.raw("weights");
   Vec state_w, torque_w;
   if (!weights.is_null()) {
@@ -295,7 +268,7 @@ std::vector<Cost> parseCostList(Params& o, const Config& c) {
     fail(o.keyPath("costs"),
          "must be an array of terms, each {\"type\": ..., \"weight\": ...} (got " + list.dump() +
              ")");
-  const TermContext context{*c.dynamics, c.ocp.x_ref, c.ocp.dt_s, state_w, torque_w};
+  const TermContext context{*models.dynamics, c.ocp.x_ref, c.ocp.dt_s, state_w, torque_w};
   std::vector<Cost> terms;
   for (size_t i = 0; i < list.size(); ++i) {
     Params entry(list[i], o.keyPath("costs") + "[" + std::to_string(i) + "]");
@@ -307,7 +280,7 @@ std::vector<Cost> parseCostList(Params& o, const Config& c) {
 
 // ocp: the term list is ocp.costs, or the paper's terms of ocp.weights with
 // ocp.ee_orientation_ref, made once every key is read.
-FieldTable<Config> ocpTable() {
+FieldTable<Config> ocpTable(const Assembly& models) {
   FieldTable<Config> t;
   t.integer("horizon", MPC_FIELD(ocp.horizon), 5, 1, 1000, "nodes",
             "N, the number of running nodes");
@@ -321,8 +294,8 @@ FieldTable<Config> ocpTable() {
                      "`torque_w` (the model's scales, which the entries default to) and "
                      "`ocp.ee_orientation_ref` is the `ee_orientation` entry's `reference`; the "
                      "metrics echo the list"),
-           [](Params& o, Config& c) {
-             if (o.has("costs")) c.ocp.costs = parseCostList(o, c);
+           [&models](Params& o, Config& c) {
+             if (o.has("costs")) c.ocp.costs = parseCostList(o, c, models);
            },
            [](const Config& c, nlohmann::json& j) {
              if (c.paper_weights) return;
@@ -330,20 +303,20 @@ FieldTable<Config> ocpTable() {
              for (const Cost& term : c.ocp.costs) list.push_back(toJson(term));
              j["costs"] = list;
            });
-  static const FieldTable<Config> weights = paperWeightsTable();
+  const FieldTable<Config> weights = paperWeightsTable(models);
   t.object(described("weights", "the paper's terms", "", "",
                      "the paper's OCP in short: the list `state_reg`, `ee_tracking` (type "
                      "`ee_position`), `torque_reg` and, when `ocp.weights.ee_orientation` > 0, "
                      "`ee_orientation`, with the weights below"),
            weights,
-           [](Params& o, Config& c) {
+           [weights](Params& o, Config& c) {
              if (o.has("costs")) return;
              c.paper_weights.emplace();
              Params w = o.object("weights");
              weights.read(w, c);
              w.finish();
            },
-           [](const Config& c, nlohmann::json& j) {
+           [weights](const Config& c, nlohmann::json& j) {
              if (c.paper_weights) j["weights"] = weights.write(c);
            });
   t.custom(described("ee_orientation_ref",
@@ -370,21 +343,21 @@ FieldTable<Config> ocpTable() {
 }
 
 // The paper's terms, every weight resolved, once ocp's keys are read.
-void makePaperTerms(Params&, Config& c) {
+void makePaperTerms(Config& c, const Assembly& models) {
   if (!c.paper_weights) return;
   OcpSettings& s = c.ocp;
   CostWeights& cw = *c.paper_weights;
   cw.ee_reaching_terminal = cw.ee_reaching_terminal.value_or(10 * s.dt_s);
   cw.state_reg_terminal = cw.state_reg_terminal.value_or(cw.state_reg * s.dt_s);
   const Vec none;
-  s.costs = paperTerms(cw, {*c.dynamics, s.x_ref, s.dt_s, none, none});
+  s.costs = paperTerms(cw, {*models.dynamics, s.x_ref, s.dt_s, none, none});
 }
 
-ControlBounds parseTorqueBounds(Params& t, const Config& c) {
+ControlBounds parseTorqueBounds(Params& t, const ArmModel& arm) {
   const nlohmann::json& limits = t.raw("limits_nm");
   t.finish();
-  const int nv = c.arm->nv();
-  ControlBounds bounds{c.arm->torqueLower(), c.arm->torqueUpper()};
+  const int nv = arm.nv();
+  ControlBounds bounds{arm.torqueLower(), arm.torqueUpper()};
   const std::string key = t.keyPath("limits_nm");
   if (!limits.is_null()) {
     if (!limits.is_array() || static_cast<int>(limits.size()) != nv)
@@ -413,7 +386,8 @@ ControlBounds parseTorqueBounds(Params& t, const Config& c) {
 const char* const kTorqueType = "torque";
 
 // The constraints list: entries {"type": ..., <its keys>}, each type at most once.
-void parseConstraintList(const nlohmann::json& list, const std::string& key, Config& c) {
+void parseConstraintList(const nlohmann::json& list, const std::string& key, Config& c,
+                         const ArmModel& arm) {
   const std::string types = constraintTypes().joinedNames() + ", " + kTorqueType;
   std::vector<std::string> seen;
   for (size_t i = 0; i < list.size(); ++i) {
@@ -424,9 +398,9 @@ void parseConstraintList(const nlohmann::json& list, const std::string& key, Con
       fail(entry.keyPath("type"), "'" + type + "' is given twice (one entry per type)");
     seen.push_back(type);
     if (type == kTorqueType) {
-      c.ocp.control_bounds = parseTorqueBounds(entry, c);
+      c.ocp.control_bounds = parseTorqueBounds(entry, arm);
     } else if (const ConstraintType* family = constraintTypes().find(type)) {
-      c.ocp.constraints.push_back({family->name, family->parse(entry, *c.arm, true)});
+      c.ocp.constraints.push_back({family->name, family->parse(entry, arm, true)});
     } else {
       fail(entry.keyPath("type"), "unknown constraint type '" + type + "' (valid: " + types + ")");
     }
@@ -435,26 +409,26 @@ void parseConstraintList(const nlohmann::json& list, const std::string& key, Con
 }
 
 // The constraints as a list, or in the object spelling (constraints.<type>).
-void parseConstraints(Params& p, Config& c) {
+void parseConstraints(Params& p, Config& c, const ArmModel& arm) {
   const std::string key = p.keyPath("constraints");
   const nlohmann::json& constraints = p.raw("constraints");
-  if (constraints.is_array()) return parseConstraintList(constraints, key, c);
+  if (constraints.is_array()) return parseConstraintList(constraints, key, c, arm);
   if (!constraints.is_null() && !constraints.is_object())
     fail(key, "must be a list of entries, each {\"type\": ...} (got " + constraints.dump() + ")");
   Params k = p.object("constraints");
   Params t = k.object(kTorqueType);
   const bool torque = t.boolean("enabled", false);
-  const ControlBounds bounds = parseTorqueBounds(t, c);
+  const ControlBounds bounds = parseTorqueBounds(t, arm);
   if (torque) c.ocp.control_bounds = bounds;
   for (const ConstraintType& type : constraintTypes().entries())
-    if (auto residual = parseFamilyKey(type, k, *c.arm))
+    if (auto residual = parseFamilyKey(type, k, arm))
       c.ocp.constraints.push_back({type.name, std::move(residual)});
   k.finish();
 }
 
 // The closed loop evaluates the constraints at the plant's sites of the same names.
-void checkPlantSites(const Config& c) {
-  const mjModel *ocp = c.arm->mj(), *plant = c.plant_arm->mj();
+void checkPlantSites(const Config& c, const Assembly& models) {
+  const mjModel *ocp = models.arm->mj(), *plant = models.plant_arm->mj();
   for (const ConstraintFamily& f : c.ocp.constraints)
     for (const SiteRequest& s : f.residual->sites()) {
       const std::string name = mj_id2name(ocp, mjOBJ_SITE, s.site);
@@ -480,11 +454,11 @@ nlohmann::json constraintsJson(const Config& c) {
 
 // Inside the joint ranges; the regularisation's reference x_ref = (q0, 0),
 // as the paper's.
-void readInitialQ(Params& p, Config& c) {
-  const int nv = c.arm->nv();
+void readInitialQ(Params& p, Config& c, const ArmModel& arm) {
+  const int nv = arm.nv();
   if (!p.has("initial_q")) fail("initial_q", noModelDefault(c));
   c.initial_q = vector(p, "initial_q", Vec(), nv);
-  const mjModel* m = c.arm->mj();
+  const mjModel* m = arm.mj();
   for (int j = 0; j < m->njnt; ++j) {
     const double* range = m->jnt_range + 2 * j;
     const double q = c.initial_q[m->jnt_dofadr[j]];
@@ -507,7 +481,7 @@ void checkTaskWindow(Params& t, Config& c) {
   if (!(task.score_to_s > task.score_from_s))
     fail(t.keyPath("score_to_s"), "must be > task.score_from_s = " + show(task.score_from_s) +
                                       " (got " + show(task.score_to_s) + ")");
-  const double cycle_s = c.arm->mj()->opt.timestep;
+  const double cycle_s = c.plant.timestep_s;
   const long cycles = cycleCount(c.duration_s, cycle_s);
   if (cycles < 1)
     fail("duration_s", "shorter than one control cycle, the model's timestep " + show(cycle_s) +
@@ -592,22 +566,22 @@ void checkPushes(Params& d, Config& c) {
     fail(d.keyPath("pushes"), "scenario 'circle' has no pushes (use scenario 'disturbance')");
 }
 
-FieldTable<Config> disturbanceTable() {
+FieldTable<Config> disturbanceTable(const Assembly& models) {
   FieldTable<Config> t;
   t.custom(described("body",
                      "model's (the iiwa's and the Panda's `\"link7\"`, the UR5e's "
                      "`\"wrist_3_link\"`); else the body of `ee_site`",
                      "a body of `plant.model`", "",
                      "the body the pushes act on (not the world body)"),
-           [](Params& d, Config& c) {
+           [&models](Params& d, Config& c) {
              // Without a default of the model's, the pushes act where the tracked site is.
-             const mjModel* ocp_model = c.arm->mj();
+             const mjModel* ocp_model = models.arm->mj();
              const char* site_body =
-                 mj_id2name(ocp_model, mjOBJ_BODY, ocp_model->site_bodyid[c.arm->eeSite()]);
+                 mj_id2name(ocp_model, mjOBJ_BODY, ocp_model->site_bodyid[models.arm->eeSite()]);
              std::string& name = c.disturbance.body;
              name = d.string("body", site_body ? site_body : "");
              // The plant is what is pushed.
-             const int body = mj_name2id(c.plant_arm->mj(), mjOBJ_BODY, name.c_str());
+             const int body = mj_name2id(models.plant_arm->mj(), mjOBJ_BODY, name.c_str());
              if (body < 0)
                fail(d.keyPath("body"), "no body named '" + name + "' in " + c.plant.model);
              if (body == 0)
@@ -692,7 +666,15 @@ FieldTable<Config> solverTable() {
 
 // Every key of a config, in the order they are read: a row may read those
 // above it (the plant after the model, the terms after initial_q).
-FieldTable<Config> configTable(const std::string& base_dir) {
+//
+// The rows check keys against the models, loaded into `models` as the keys
+// that name them are read (model and ee_site, plant.model, provider) and
+// dropped when the reading ends: a Config holds settings only, and a run's
+// models are assemble(config)'s (harness/loop/assembly.h says why). The checks
+// read names, sizes, joint ranges and kinematics, which the plant's edits and
+// ocp_mass_scale leave alone, so these models stay unedited. Writing and the
+// docs read no model.
+FieldTable<Config> configTable(const std::string& base_dir, Assembly& models) {
   FieldTable<Config> t;
   t.text("label", MPC_FIELD(label), std::string(),
          "names a variant of a study (e.g. `suite-v1`); REPORT.md's main tables take the runs "
@@ -730,26 +712,26 @@ FieldTable<Config> configTable(const std::string& base_dir) {
             "`site` of the `ee_position` and `ee_orientation` terms and of the `ee_half_spaces` "
             "planes",
             ""},
-           [](Params& p, Config& c) {
+           [&models](Params& p, Config& c) {
              c.ee_site = p.string("ee_site", "ee");
              try {
-               c.arm = ArmModel::load(c.model, c.ee_site);
+               models.arm = ArmModel::load(c.model, c.ee_site);
              } catch (const std::exception& e) {
                fail(p.keyPath("model"), e.what());
              }
            },
            [](const Config& c, nlohmann::json& j) { j["ee_site"] = c.ee_site; });
-  t.section("plant", plantTable(base_dir), [](Params&, Config& c) { editModels(c); });
+  t.section("plant", plantTable(base_dir, models));
   t.custom({"provider", "analytic", describeChoice(dynamicsProviders().names()), "",
             "the OCP's dynamics provider: `\"analytic\"` (exact derivatives) or `\"mujoco-fd\"` "
             "(MuJoCo with finite differences). The plant is always MuJoCo",
             ""},
-           [](Params& p, Config& c) {
+           [&models](Params& p, Config& c) {
              const DynamicsProviderType& provider =
                  keys::oneOf(p, "provider", "analytic", dynamicsProviders());
              c.provider = provider.name;
              try {
-               c.dynamics = provider.make(c.arm);
+               models.dynamics = provider.make(models.arm);
              } catch (const std::exception& e) {
                fail(p.keyPath("provider"), e.what());
              }
@@ -761,20 +743,21 @@ FieldTable<Config> configTable(const std::string& base_dir) {
                      "inside the joint ranges", "rad",
                      "the plant's initial configuration (velocity 0); required for a model "
                      "without defaults. Also the regularisation reference: x_ref = (initial_q, 0)"),
-           readInitialQ,
+           [&models](Params& p, Config& c) { readInitialQ(p, c, *models.arm); },
            [](const Config& c, nlohmann::json& j) { j["initial_q"] = toJson(c.initial_q); });
-  t.section("ocp", ocpTable(), makePaperTerms);
+  t.section("ocp", ocpTable(models),
+            [&models](Params&, Config& c) { makePaperTerms(c, models); });
   t.custom(described("constraints", "`[]` (none)", "", "",
                      "the OCP's constraints, a list of entries `{\"type\": ..., <the type's "
                      "keys>}`, each type at most once and in any order (rows follow the "
                      "registry's order): \"Constraint entries\" below"),
-           [](Params& p, Config& c) {
-             parseConstraints(p, c);
-             checkPlantSites(c);
+           [&models](Params& p, Config& c) {
+             parseConstraints(p, c, *models.arm);
+             checkPlantSites(c, models);
            },
            [](const Config& c, nlohmann::json& j) { j["constraints"] = constraintsJson(c); });
   t.section("task", taskTable(base_dir), checkTaskWindow);
-  t.section("disturbance", disturbanceTable(), checkPushes);
+  t.section("disturbance", disturbanceTable(models), checkPushes);
   t.section("solver", solverTable());
   return t;
 }
@@ -794,7 +777,8 @@ Config parseConfig(const nlohmann::json& config_doc, const std::string& base_dir
             : config_doc;
     Params p(doc, "");
     Config c;
-    configTable(base_dir).read(p, c);
+    Assembly models;
+    configTable(base_dir, models).read(p, c);
     p.finish();
     return c;
   } catch (const std::invalid_argument& e) {
@@ -803,9 +787,15 @@ Config parseConfig(const nlohmann::json& config_doc, const std::string& base_dir
   }
 }
 
-nlohmann::json toJson(const Config& c) { return configTable("").write(c); }
+nlohmann::json toJson(const Config& c) {
+  Assembly none;
+  return configTable("", none).write(c);
+}
 
-std::vector<FieldDoc> configKeyDocs() { return configTable("").docs(); }
+std::vector<FieldDoc> configKeyDocs() {
+  Assembly none;
+  return configTable("", none).docs();
+}
 
 std::string configKeyTable() {
   std::string table =

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "harness/app/config.h"
+#include "harness/loop/assembly.h"
 #include "harness/loop/open_loop.h"
 #include "solvers/registry.h"
 
@@ -32,10 +33,12 @@ struct PaperProblem {
       : config(loadConfig(std::string(MPC_SOURCE_DIR) + "/configs/" + config_file,
                           {"ocp.horizon=" + std::to_string(horizon),
                            "ocp.dt_s=" + std::to_string(kLookAhead_s / horizon)})),
-        problem(openLoopProblem(config)),
+        assembly(assemble(config)),
+        problem(openLoopProblem(config, assembly)),
         ocp(problem.ocp),
         guess(problem.guess) {}
   Config config;
+  Assembly assembly;
   OpenLoopProblem problem;
   Ocp& ocp;
   Trajectory& guess;
@@ -112,8 +115,8 @@ void ipoptSolve(benchmark::State& state, int horizon) {
 
 void plantStep(benchmark::State& state) {
   PaperProblem problem(5);
-  const mjModel* m = problem.config.arm->mj();
-  MjDataPtr d = problem.config.arm->makeData();
+  const mjModel* m = problem.assembly.arm->mj();
+  MjDataPtr d = problem.assembly.arm->makeData();
   Eigen::Map<Vec>(d->qpos, m->nq) = problem.config.initial_q;
   Eigen::Map<Vec>(d->ctrl, m->nu) = problem.guess.us[0];
   for (auto _ : state) mj_step(m, d.get());

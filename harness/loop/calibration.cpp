@@ -49,10 +49,10 @@ std::vector<size_t> evenlySpaced(size_t first, size_t end, size_t count) {
   return out;
 }
 
-ProblemTimings timeProblems(const Config& c, const SolverConfig& config,
+ProblemTimings timeProblems(const Config& c, const Assembly& a, const SolverConfig& config,
                             const std::vector<SampledProblem>& problems) {
   ProblemTimings out;
-  Controller controller(c, config);
+  Controller controller(c, a, config);
   const size_t n = problems.size();
   std::vector<std::vector<double>> small(n), large(n);
   std::vector<std::string> stopped(n);  // why a problem's timed solve stopped early
@@ -121,10 +121,11 @@ nlohmann::json toJson(const Calibration& c) {
   return j;
 }
 
-Calibration calibrateIterations(const Config& config, const SolverConfig& solver,
+Calibration calibrateIterations(const Config& config, const Assembly& assembly,
+                                const SolverConfig& solver,
                                 const std::vector<SampledProblem>& problems) {
   Calibration c;
-  c.timings = timeProblems(config, solver, problems);
+  c.timings = timeProblems(config, assembly, solver, problems);
   const std::string what = "equal_compute calibration: " + solver.name + ": ";
   if (c.timings.t_s.empty()) {
     const std::string why = what + (c.timings.skipped == 0
@@ -144,8 +145,9 @@ Calibration calibrateIterations(const Config& config, const SolverConfig& solver
   return c;
 }
 
-nlohmann::json perIterationFit(const Config& config, const std::vector<SampledProblem>& problems) {
-  const ProblemTimings timings = timeProblems(config, config.solver, problems);
+nlohmann::json perIterationFit(const Config& config, const Assembly& assembly,
+                              const std::vector<SampledProblem>& problems) {
+  const ProblemTimings timings = timeProblems(config, assembly, config.solver, problems);
   nlohmann::json j = toJson(timings);
   j["quantile"] = 0.5;
   if (timings.t_s.empty()) {

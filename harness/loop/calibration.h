@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "harness/loop/settings.h"
+#include "harness/loop/assembly.h"
 #include "harness/loop/controller.h"  // SampledProblem
 #include "solvers/solver.h"
 
@@ -46,7 +47,8 @@ struct ProblemTimings {
 // caller's solver nor the order of the problems changes what is timed. Each
 // round times every problem once; a problem is skipped from its first solve
 // that stops early.
-ProblemTimings timeProblems(const Config& config, const SolverConfig& solver,
+ProblemTimings timeProblems(const Config& config, const Assembly& assembly,
+                            const SolverConfig& solver,
                             const std::vector<SampledProblem>& problems);
 
 // t(k) = a + b k through the nearest-rank `quantile` over the problems of
@@ -95,12 +97,14 @@ class CalibrationDiverged : public std::runtime_error {
 // CalibrationDiverged when no problem could be timed because a solve
 // diverged, std::runtime_error when none could be timed otherwise or time
 // does not grow with the iteration count.
-Calibration calibrateIterations(const Config& config, const SolverConfig& solver,
+Calibration calibrateIterations(const Config& config, const Assembly& assembly,
+                                const SolverConfig& solver,
                                 const std::vector<SampledProblem>& problems);
 
 // per_iteration_fit without its "from": the median line (quantile 0.5, the
 // typical solve) over the problems and their timings; the fit's fields null
 // when no problem could be timed.
-nlohmann::json perIterationFit(const Config& config, const std::vector<SampledProblem>& problems);
+nlohmann::json perIterationFit(const Config& config, const Assembly& assembly,
+                              const std::vector<SampledProblem>& problems);
 
 }  // namespace mpc

@@ -109,31 +109,31 @@ const int kPilotIterations = kLargeIterations;
 const double kPilotAfterStart_s = 1.5;
 const double kPilotSampleSpan_s = 2.0;
 
-Simulation simulate(const Config& c, const SimulationRequest& request);
+Simulation simulate(const Config& c, const Assembly& a, const SimulationRequest& request);
 
 // budget.calibration of an equal_compute run; sets the controller's count.
 // Throws CalibrationDiverged when the pilot diverged before its first sample
 // or the solver diverged on every problem timed.
-nlohmann::json calibrateOnPilot(const Config& c, const SimulationRequest& request,
-                                Controller& controller) {
+nlohmann::json calibrateOnPilot(const Config& c, const Assembly& a,
+                                const SimulationRequest& request, Controller& controller) {
   Config pilot = c;
   pilot.duration_s = std::min(c.duration_s, c.task.start_s + kPilotAfterStart_s);
   pilot.solver.budget.mode = BudgetMode::Iterations;
   pilot.solver.budget.iterations = kPilotIterations;
-  const double dt = c.arm->mj()->opt.timestep;
+  const double dt = c.plant.timestep_s;
   SimulationRequest r;
   r.progress = request.progress;
   r.label = request.label + " (calibration pilot)";
   r.sample_cycles =
       evenlySpaced(cycleAt(std::max(0.0, pilot.duration_s - kPilotSampleSpan_s), dt),
                    cycleCount(pilot.duration_s, dt), kSampledProblems);
-  const Simulation run = simulate(pilot, r);
+  const Simulation run = simulate(pilot, a, r);
   if (run.problems.empty())
     throw CalibrationDiverged("equal_compute calibration: its pilot loop (" +
                               std::to_string(kPilotIterations) +
                               " iterations per cycle) diverged before its first sample: " +
                               run.cause);
-  const Calibration calibration = calibrateIterations(c, c.solver, run.problems);
+  const Calibration calibration = calibrateIterations(c, a, c.solver, run.problems);
   controller.setIterations(calibration.iterations);
   nlohmann::json j = toJson(calibration);
   j["pilot"] = {{"iterations", kPilotIterations},
@@ -148,23 +148,24 @@ nlohmann::json calibrateOnPilot(const Config& c, const SimulationRequest& reques
 // actuation, recording and the plant's step.
 class Loop {
  public:
-  Loop(const Config& c, const SimulationRequest& request)
+  Loop(const Config& c, const Assembly& a, const SimulationRequest& request)
       : c_(c),
+        a_(a),
         request_(request),
-        m_(c.plant_arm->mj()),
-        nv_(c.arm->nv()),
-        site_(c.plant_arm->eeSite()),
+        m_(a.plant_arm->mj()),
+        nv_(a.arm->nv()),
+        site_(a.plant_arm->eeSite()),
         body_(mj_name2id(m_, mjOBJ_BODY, c.disturbance.body.c_str())),
-        controller_(c),
-        plant_(c.plant_arm->makeData()),
+        controller_(c, a),
+        plant_(a.plant_arm->makeData()),
         x_(Vec::Zero(2 * nv_)),
         u_(nv_),
-        lower_(c.arm->torqueLower()),
-        upper_(c.arm->torqueUpper()),
+        lower_(a.arm->torqueLower()),
+        upper_(a.arm->torqueUpper()),
         plant_state_(controller_.ocp().createData()),
         progress_(request.progress, request.label, c.duration_s) {
     // The plant's ids of the frames' sites (config.cpp checks it has them).
-    const mjModel* ocp_model = c.arm->mj();
+    const mjModel* ocp_model = a.arm->mj();
     for (int f = 0; f < plant_state_->frameCount(); ++f)
       plant_sites_.push_back(mj_name2id(
           m_, mjOBJ_SITE, mj_id2name(ocp_model, mjOBJ_SITE, plant_state_->frame(f).site)));
@@ -245,7 +246,7 @@ class Loop {
         controller_.setIterations(request_.calibrated_iterations);
       } else if (!sim_.diverged) {
         try {
-          sim_.budget["calibration"] = calibrateOnPilot(c_, request_, controller_);
+          sim_.budget["calibration"] = calibrateOnPilot(c_, a_, request_, controller_);
         } catch (const CalibrationDiverged& e) {
           diverge(0, e.what());  // no count was fitted: the budget's stays 0
         }
@@ -337,6 +338,7 @@ class Loop {
   }
 
   const Config& c_;
+  const Assembly& a_;
   const SimulationRequest& request_;
   const mjModel* m_;
   const int nv_, site_, body_;
@@ -354,15 +356,16 @@ class Loop {
   size_t next_sample_ = 0;
 };
 
-Simulation simulateUnchecked(const Config& c, const SimulationRequest& request) {
-  return Loop(c, request).run();
+Simulation simulateUnchecked(const Config& c, const Assembly& a,
+                             const SimulationRequest& request) {
+  return Loop(c, a, request).run();
 }
 
 // A MuJoCo error (say its stack overflows in a pile of contacts) is the
 // model's, not the solver's: a failed run naming the model file.
-Simulation simulate(const Config& c, const SimulationRequest& request) {
+Simulation simulate(const Config& c, const Assembly& a, const SimulationRequest& request) {
   try {
-    return simulateUnchecked(c, request);
+    return simulateUnchecked(c, a, request);
   } catch (const MujocoError& e) {
     throw std::runtime_error("model file " + c.model + ": MuJoCo error during the run: " +
                              e.what());
@@ -371,18 +374,18 @@ Simulation simulate(const Config& c, const SimulationRequest& request) {
 
 }  // namespace
 
-RunResult runClosedLoop(const Config& c, const RunOptions& options) {
+RunResult runClosedLoop(const Config& c, const Assembly& a, const RunOptions& options) {
   Stopwatch wall;
   const std::string label = runLabel(c);
-  const double plant_dt = c.arm->mj()->opt.timestep;
+  const double plant_dt = c.plant.timestep_s;
   SimulationRequest request;
   request.progress = options.progress;
   request.label = label;
   request.sample_cycles = evenlySpaced(0, cycleCount(c.duration_s, plant_dt), kSampledProblems);
   request.on_cycle = options.on_cycle;
-  Simulation sim = simulate(c, request);
+  Simulation sim = simulate(c, a, request);
   // After the run, so that its timing does not share the machine with the loop's.
-  nlohmann::json per_iteration_fit = perIterationFit(c, sim.problems);
+  nlohmann::json per_iteration_fit = perIterationFit(c, a, sim.problems);
   per_iteration_fit["from"] = "post_run";
 
   // Push responses are measured against the same run without the pushes.
@@ -396,7 +399,7 @@ RunResult runClosedLoop(const Config& c, const RunOptions& options) {
     nominal_request.label = label + " (reference without pushes)";
     nominal_request.calibrated_iterations = sim.cycle_iterations;
     Stopwatch clock;
-    Simulation ref = simulate(nominal, nominal_request);
+    Simulation ref = simulate(nominal, a, nominal_request);
     reference_json = {{"status", ref.diverged ? "diverged" : "ok"},
                       {"cycles", ref.records.size()},
                       {"wall_time_s", clock.us() * 1e-6}};
@@ -419,7 +422,7 @@ RunResult runClosedLoop(const Config& c, const RunOptions& options) {
                       {"per_iteration_fit", per_iteration_fit},
                       {"build", buildInfo()}});
   if (!reference_json.is_null()) run.metrics["reference_run"] = reference_json;
-  const ConstraintSet constraints(c.ocp.constraints, c.arm->nv());
+  const ConstraintSet constraints(c.ocp.constraints, a.arm->nv());
   if (!constraints.empty())
     run.metrics["constraints"].update(constraintMetrics(c, constraints, sim.violations, plant_dt));
   if (sim.diverged) {
@@ -433,13 +436,13 @@ RunResult runClosedLoop(const Config& c, const RunOptions& options) {
   return run;
 }
 
-LoopOutcome runLoop(const Config& c, const RunOptions& options) {
+LoopOutcome runLoop(const Config& c, const Assembly& a, const RunOptions& options) {
   SimulationRequest request;
   request.progress = options.progress;
   request.label = runLabel(c);
   request.keep_records = false;
   request.on_cycle = options.on_cycle;
-  Simulation sim = simulate(c, request);
+  Simulation sim = simulate(c, a, request);
   LoopOutcome out;
   out.cycles = sim.cycles;
   out.diverged = sim.diverged;

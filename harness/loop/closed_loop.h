@@ -8,8 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "harness/loop/settings.h"
+#include "harness/loop/assembly.h"
 #include "harness/loop/metrics.h"
+#include "harness/loop/settings.h"
 
 namespace mpc {
 
@@ -36,7 +37,8 @@ struct RunResult {
 // A diverging solver or plant ends the run early with status "diverged"; it
 // is a result, not an error. Throws std::runtime_error when an equal_compute
 // calibration cannot fit its line.
-RunResult runClosedLoop(const Config& config, const RunOptions& options = {});
+RunResult runClosedLoop(const Config& config, const Assembly& assembly,
+                        const RunOptions& options = {});
 
 // The loop alone, for runs too long to keep: no record is kept (memory does
 // not grow with the cycles), so no metrics, no reference run and no
@@ -48,6 +50,6 @@ struct LoopOutcome {
   std::string cause;
   nlohmann::json budget, warmup, status_counts;  // as in the metrics file
 };
-LoopOutcome runLoop(const Config& config, const RunOptions& options);
+LoopOutcome runLoop(const Config& config, const Assembly& assembly, const RunOptions& options);
 
 }  // namespace mpc

@@ -9,10 +9,10 @@
 
 namespace mpc {
 
-Controller::Controller(const Config& c, const SolverConfig& solver)
+Controller::Controller(const Config& c, const Assembly& a, const SolverConfig& solver)
     : task_(c.task),
       solver_config_(solver),
-      ocp_(c.dynamics, c.ocp),
+      ocp_(a.dynamics, c.ocp),
       solver_(makeSolver(solver.name, solver.params)) {
   // The budget of a cycle's solve and its deadline per mode (configs/README.md,
   // deadlines): iterations are never late in effect (the deadline, the cycle,
@@ -20,7 +20,7 @@ Controller::Controller(const Config& c, const SolverConfig& solver)
   // equal_compute runs a count fitted to its wall_us, due by that time.
   const BudgetConfig& b = solver.budget;
   budget_ = Budget{b.iterations, 0, b.tolerance};
-  deadline_us_ = c.arm->mj()->opt.timestep * 1e6;
+  deadline_us_ = c.plant.timestep_s * 1e6;  // the control cycle
   if (b.mode == BudgetMode::WallClock) budget_.wall_us = deadline_us_ = b.wall_us;
   if (b.mode == BudgetMode::EqualCompute) {
     deadline_us_ = b.wall_us;

@@ -9,6 +9,7 @@
 
 #include <memory>
 
+#include "harness/loop/assembly.h"
 #include "harness/loop/settings.h"
 #include "solvers/solver.h"
 
@@ -25,11 +26,13 @@ struct SampledProblem {
 
 class Controller {
  public:
-  // The OCP and the solver of config (solver: the one to run, config.solver
-  // by default). Throws std::invalid_argument on an unknown solver or a bad
-  // parameter (makeSolver's). Nothing is solved until reset() or pose().
-  Controller(const Config& config, const SolverConfig& solver);
-  explicit Controller(const Config& config) : Controller(config, config.solver) {}
+  // The OCP of config over assembly's provider, and the solver (solver: the
+  // one to run, config.solver by default). Throws std::invalid_argument on an
+  // unknown solver or a bad parameter (makeSolver's). Nothing is solved until
+  // reset() or pose().
+  Controller(const Config& config, const Assembly& assembly, const SolverConfig& solver);
+  Controller(const Config& config, const Assembly& assembly)
+      : Controller(config, assembly, config.solver) {}
 
   // Starts over from x0, the arm at rest where it starts: the targets at
   // t = 0, u = g(q0) on every node, the solver's carried state forgotten,

@@ -12,8 +12,8 @@
 
 namespace mpc {
 
-OpenLoopProblem openLoopProblem(const Config& c) {
-  OpenLoopProblem p{c.task.start_s, Ocp(c.dynamics, c.ocp), {}};
+OpenLoopProblem openLoopProblem(const Config& c, const Assembly& a) {
+  OpenLoopProblem p{c.task.start_s, Ocp(a.dynamics, c.ocp), {}};
   Vec x0 = Vec::Zero(p.ocp.nx());
   x0.head(p.ocp.nu()) = c.initial_q;
   p.ocp.setInitialState(x0);
@@ -23,7 +23,8 @@ OpenLoopProblem openLoopProblem(const Config& c) {
   return p;
 }
 
-nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& solvers) {
+nlohmann::json compareSolvers(const Config& c, const Assembly& a,
+                              const std::vector<std::string>& solvers) {
   for (size_t i = 0; i < solvers.size(); ++i) {
     if (solvers[i].empty()) throw InputError("--solvers: the list has an empty name");
     try {
@@ -38,7 +39,7 @@ nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& s
   // Every solver from the same problem: each solve is a controller's, posed
   // as a calibration's timed solve is (Controller::pose, from a reset
   // solver state), under the budget a closed-loop cycle would have.
-  const OpenLoopProblem problem = openLoopProblem(c);
+  const OpenLoopProblem problem = openLoopProblem(c, a);
   const SampledProblem posed{problem.t0_s, problem.ocp.initialState(), problem.guess};
 
   nlohmann::json out = {{"t0_s", posed.t_s},
@@ -49,13 +50,13 @@ nlohmann::json compareSolvers(const Config& c, const std::vector<std::string>& s
     SolverConfig sc = c.solver;
     sc.name = name;
     sc.params = name == c.solver.name ? c.solver.params : nlohmann::json::object();
-    Controller controller(c, sc);
+    Controller controller(c, a, sc);
     nlohmann::json budget_json = {{"mode", toString(b.mode)}, {"tolerance", b.tolerance}};
     if (b.mode != BudgetMode::Iterations) budget_json["wall_us"] = b.wall_us;
     std::string divergence;
     if (b.mode == BudgetMode::EqualCompute) {
       try {
-        const Calibration calibration = calibrateIterations(c, sc, {posed});
+        const Calibration calibration = calibrateIterations(c, a, sc, {posed});
         controller.setIterations(calibration.iterations);
         budget_json["calibration"] = toJson(calibration);
       } catch (const CalibrationDiverged& e) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "harness/loop/assembly.h"
 #include "harness/loop/settings.h"
 #include "solvers/solver.h"
 
@@ -21,15 +22,16 @@ struct OpenLoopProblem {
   Ocp ocp;
   Trajectory guess;  // u = g(q0) on every node, rolled out
 };
-// The problem above, built from the config (the solve study and the
+// The problem above, built from the config and its assembly (the solve study and the
 // microbenchmarks time the same one).
-OpenLoopProblem openLoopProblem(const Config& config);
+OpenLoopProblem openLoopProblem(const Config& config, const Assembly& assembly);
 
 // {"t0_s", "build", "solvers": {solver name: {iterations: [{cost,
 // grad_norm, elapsed_us}], initial_cost, final_cost, status, roles, ...}}}
 // (mpcbench solve adds the config's echo and stamps it kind "solve"). The config's
 // solver.params go to solver.name; the other solvers get their defaults.
 // Throws InputError naming --solvers on an unknown or repeated name.
-nlohmann::json compareSolvers(const Config& config, const std::vector<std::string>& solvers);
+nlohmann::json compareSolvers(const Config& config, const Assembly& assembly,
+                              const std::vector<std::string>& solvers);
 
 }  // namespace mpc

@@ -32,7 +32,9 @@ nlohmann::json runIdentity(const Config& c) {
   if (b.mode == BudgetMode::WallClock) budget = show(b.wall_us) + " us";
   if (b.mode == BudgetMode::EqualCompute) budget = show(b.wall_us) + " us equal compute";
   const bool constrained =
-      c.ocp.control_bounds.enabled() || !ConstraintSet(c.ocp.constraints, c.arm->nv()).empty();
+      c.ocp.control_bounds.enabled() ||
+      std::any_of(c.ocp.constraints.begin(), c.ocp.constraints.end(),
+                  [](const ConstraintFamily& f) { return f.residual->size() > 0; });
   return {{"model", std::filesystem::path(c.model).stem().string()},
           {"task", c.task.type},
           {"solver", c.solver.name},

@@ -2,7 +2,8 @@
 // the task, the pushes and the solver with its budget (configs/README.md
 // documents every key and its default), and their echo in the result files.
 // Reading a config document into these settings is the application's
-// (harness/app/config.h).
+// (harness/app/config.h); the models and the provider a run is built from
+// are assemble(config)'s (harness/loop/assembly.h).
 #pragma once
 
 #include <Eigen/Core>
@@ -124,10 +125,6 @@ struct Config {
   DisturbanceConfig disturbance;
   SolverConfig solver;
   PlantConfig plant;
-
-  std::shared_ptr<const ArmModel> arm;               // the OCP's: model, masses scaled
-  std::shared_ptr<const DynamicsProvider> dynamics;  // provider over arm
-  std::shared_ptr<const ArmModel> plant_arm;         // the simulated one: plant.model, edited
 };
 
 // The run's time grid: cycle i runs at t = i timestep, and a run has

@@ -118,11 +118,11 @@ nlohmann::json randomPushes(unsigned seed, double first_s, double duration_s) {
   return pushes;
 }
 
-nlohmann::json runSoak(const Config& c, const SoakOptions& soak) {
+nlohmann::json runSoak(const Config& c, const Assembly& a, const SoakOptions& soak) {
   if (!(soak.sample_s > 0 && soak.sample_s <= c.duration_s))
     throw InputError("--sample-s: must be in (0, duration_s = " + std::to_string(c.duration_s) +
                      "] (got " + std::to_string(soak.sample_s) + ")");
-  const double dt = c.arm->mj()->opt.timestep;
+  const double dt = c.plant.timestep_s;
   const long every = std::max<long>(1, std::lround(soak.sample_s / dt));
   Sampler sampler(every, cycleCount(c.duration_s, dt));
   RunOptions options;
@@ -130,7 +130,7 @@ nlohmann::json runSoak(const Config& c, const SoakOptions& soak) {
   options.on_cycle = [&](const CycleRecord& r) { sampler.cycle(r); };
   const double rss_before_kb = residentKb();
   Stopwatch wall;
-  const LoopOutcome loop = runLoop(c, options);
+  const LoopOutcome loop = runLoop(c, a, options);
   nlohmann::json result = {{"solver", c.solver.name},
                            {"scenario", c.scenario},
                            {"run", runIdentity(c)},

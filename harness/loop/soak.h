@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "harness/loop/assembly.h"
 #include "harness/loop/settings.h"
 
 namespace mpc {
@@ -33,6 +34,6 @@ nlohmann::json randomPushes(unsigned seed, double first_s, double duration_s);
 // The soak's result (kind "soak", not yet stamped): config's run, with its
 // pushes already replaced by randomPushes, sampled. Throws InputError when
 // sample_s is outside (0, duration_s], before the run.
-nlohmann::json runSoak(const Config& config, const SoakOptions& options);
+nlohmann::json runSoak(const Config& config, const Assembly& assembly, const SoakOptions& options);
 
 }  // namespace mpc

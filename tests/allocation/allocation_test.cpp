@@ -109,7 +109,7 @@ long allocationsAfterTheFirstCycle(const std::string& solver, int iterations,
     last = allocations.load();
     if (first < 0) first = last;
   };
-  const RunResult run = runClosedLoop(c, options);
+  const RunResult run = runClosedLoop(c, assemble(c), options);
   EXPECT_EQ(run.metrics["status"], "ok") << solver;
   EXPECT_EQ(run.cycles.size(), 300u) << solver;
   return last - first;
