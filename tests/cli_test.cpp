@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,10 +13,13 @@
 #include <sstream>
 
 #include "harness/app/config.h"
+#include "harness/loop/tasks/registry.h"
 #include "harness_support.h"
+#include "problems/constraints/constraint_set.h"
 #include "problems/costs/terms.h"
 #include "solvers/parameter_table.h"
 #include "solvers/registry.h"
+#include "support.h"
 
 namespace mpc {
 namespace {
@@ -98,8 +102,9 @@ TEST_F(Cli, ListNamesEverySolverScenarioProviderAndModel) {
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("providers: analytic mujoco-fd\n"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("tasks: circle figure_eight waypoints trajectory\n"), std::string::npos)
-      << r.out;
+  std::string tasks = "tasks:";
+  for (const std::string& t : taskTypes().names()) tasks += " " + t;
+  EXPECT_NE(r.out.find(tasks + "\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("models: iiwa14 iiwa14_authors panda ur5e\n"), std::string::npos) << r.out;
 }
 
@@ -136,7 +141,9 @@ TEST_F(Cli, ListJsonNamesSolversWithRolesTermsFamiliesAndResultKinds) {
   const std::vector<std::string> ipopt = {"reference", "handles_constraints",
                                           "handles_control_bounds"};
   EXPECT_EQ(solverRoles("ipopt"), ipopt);
-  EXPECT_EQ(list["tasks"], nlohmann::json({"circle", "figure_eight", "waypoints", "trajectory"}));
+  EXPECT_EQ(list["tasks"], nlohmann::json(taskTypes().names()));
+  EXPECT_TRUE(
+      test::holdsInOrder(taskTypes().names(), {"circle", "figure_eight", "waypoints", "trajectory"}));
   EXPECT_EQ(list["providers"], nlohmann::json({"analytic", "mujoco-fd"}));
   EXPECT_EQ(list["scenarios"],
             nlohmann::json({"circle", "disturbance", "circle-wall", "circle-joint-limit"}));
@@ -148,10 +155,13 @@ TEST_F(Cli, ListJsonNamesSolversWithRolesTermsFamiliesAndResultKinds) {
     EXPECT_FALSE(t["keys"].get<std::string>().empty()) << t;
   }
   EXPECT_EQ(types, termTypes().names());
-  EXPECT_EQ(names, (std::vector<std::string>{"state_reg", "ee_tracking", "torque_reg",
-                                             "ee_orientation", "joint_velocity"}));
-  EXPECT_EQ(list["constraint_families"],
-            nlohmann::json({"ee_half_spaces", "joint_position", "joint_velocity", "torque"}));
+  EXPECT_TRUE(test::holdsInOrder(names, {"state_reg", "ee_tracking", "torque_reg",
+                                          "ee_orientation", "joint_velocity"}));
+  // The families as the config's echo holds them: its keys, sorted.
+  std::vector<std::string> families = constraintTypes().names();
+  families.push_back("torque");
+  std::sort(families.begin(), families.end());
+  EXPECT_EQ(list["constraint_families"], nlohmann::json(families));
   EXPECT_EQ(list["result_kinds"], nlohmann::json({{"run", 1}, {"solve", 1}, {"soak", 1}}));
   EXPECT_EQ(list["models"], nlohmann::json({"iiwa14", "iiwa14_authors", "panda", "ur5e"}));
 }

@@ -95,7 +95,7 @@ TEST(ConstraintConfig, TheListAndTheObjectSpellingAgree) {
 TEST(ConstraintConfig, ListErrorsNameTheEntry) {
   const std::string& c = test::kCircle;
   const auto set = [&](const std::string& list) { return loadError(c, {"constraints=" + list}); };
-  const std::string types = "joint_position, joint_velocity, ee_half_spaces, torque";
+  const std::string types = constraintTypes().joinedNames() + ", torque";
   EXPECT_EQ(set("[{\"margin_rad\": 1}]"),
             c + ": --set constraints[0].type: is required (one of " + types + ")");
   EXPECT_EQ(set("[{\"type\": \"wall\"}]"),

@@ -56,8 +56,8 @@ TEST(Constraints, FamiliesStackTheirRowsInOrder) {
   EXPECT_EQ(set.families()[2].row, 28);
   EXPECT_EQ(set.dim(), 31);
   EXPECT_TRUE(ConstraintSet({}, 7).empty());
-  EXPECT_EQ(constraintTypes().names(),
-            (std::vector<std::string>{"joint_position", "joint_velocity", "ee_half_spaces"}));
+  EXPECT_TRUE(test::holdsInOrder(constraintTypes().names(),
+                                 {"joint_position", "joint_velocity", "ee_half_spaces"}));
 }
 
 // The values mean what configs/README.md says: at the paper's q0 the contact

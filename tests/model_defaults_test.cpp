@@ -13,6 +13,7 @@
 #include "harness/app/config.h"
 #include "harness/app/model_defaults.h"
 #include "harness/loop/tasks/circle.h"
+#include "harness/loop/tasks/registry.h"
 #include "harness_support.h"
 
 namespace mpc {
@@ -146,8 +147,7 @@ TEST(TaskKeys, BadValuesNameTheKey) {
     return error(doc);
   };
   EXPECT_EQ(with({{"type", "spiral"}}),
-            "task.type: unknown task type 'spiral' (valid: circle, figure_eight, waypoints, "
-            "trajectory)");
+            "task.type: unknown task type 'spiral' (valid: " + taskTypes().joinedNames() + ")");
   EXPECT_EQ(with({{"normal", {0, 0, 0}}}), "task.normal: must be a non-zero, finite vector");
   EXPECT_EQ(with({{"radius_m", -1}}), "task.radius_m: must be in [0, 10] (got -1)");
   // A key of another type is not one of this type's.

@@ -23,6 +23,15 @@ inline std::shared_ptr<const ArmModel> authorsArm() {
   return model;
 }
 
+// Whether names holds every one of builtin, in builtin's order: a registry
+// keeps its built-in entries and may gain others, which need no test edit.
+inline bool holdsInOrder(const std::vector<std::string>& names,
+                         const std::vector<std::string>& builtin) {
+  size_t i = 0;
+  for (const std::string& n : names) i += i < builtin.size() && n == builtin[i];
+  return i == builtin.size();
+}
+
 // The paper's circle: p_des + (0, r sin(w (t - 2)), r (1 - cos(w (t - 2)))) from 2 s on.
 inline Eigen::Vector3d circleTarget(double t) {
   const double s = t - 2.0;

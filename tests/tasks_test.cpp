@@ -11,6 +11,7 @@
 #include "harness/loop/tasks/registry.h"
 #include "harness/loop/tasks/trajectory.h"
 #include "harness/loop/tasks/waypoints.h"
+#include "support.h"
 
 namespace mpc {
 namespace {
@@ -223,15 +224,14 @@ TEST_F(TrajectoryFileTest, AMalformedFileNamesTheLineAndTheColumn) {
 }
 
 TEST(TaskRegistry, NamesEveryTypeAndRejectsOthers) {
-  EXPECT_EQ(taskTypeNames(),
-            (std::vector<std::string>{"circle", "figure_eight", "waypoints", "trajectory"}));
+  EXPECT_TRUE(test::holdsInOrder(taskTypeNames(),
+                                 {"circle", "figure_eight", "waypoints", "trajectory"}));
   Params keys(nlohmann::json::object(), "task");
   try {
     makeTask("spiral", keys, "");
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(),
-                 "unknown task type 'spiral' (valid: circle, figure_eight, waypoints, trajectory)");
+    EXPECT_EQ(e.what(), "unknown task type 'spiral' (valid: " + taskTypes().joinedNames() + ")");
   }
 }
 

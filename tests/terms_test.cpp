@@ -181,8 +181,8 @@ TEST(Terms, AnUnknownSiteIsAnErrorNamingTheKeyAndTheModelsSites) {
 TEST(Terms, BadListsNameTheEntryAndTheKey) {
   const nlohmann::json state = {{"type", "state_reg"}};
   EXPECT_EQ(error(circleWithList({{{"type", "spring"}}})),
-            "ocp.costs[0].type: unknown cost term type 'spring' (valid: state_reg, ee_position, "
-            "torque_reg, ee_orientation, joint_velocity)");
+            "ocp.costs[0].type: unknown cost term type 'spring' (valid: " +
+                termTypes().joinedNames() + ")");
   EXPECT_NE(error(circleWithList({state, {{"weight", 1}}})).find("ocp.costs[1].type: missing"),
             std::string::npos);
   EXPECT_EQ(
